@@ -1,0 +1,22 @@
+# Project-wide compile flags: warnings are errors, sanitizers on request, asserts on request.
+add_library(rac_warnings INTERFACE)
+target_compile_options(rac_warnings INTERFACE -Wall -Wextra -Wpedantic -Werror)
+
+if(RAC_KEEP_ASSERTS)
+  # Release with asserts: drop the NDEBUG that CMake adds to the Release flags.
+  foreach(flags CMAKE_CXX_FLAGS_RELEASE CMAKE_CXX_FLAGS_RELWITHDEBINFO)
+    string(REPLACE "-DNDEBUG" "" ${flags} "${${flags}}")
+  endforeach()
+endif()
+
+if(RAC_SANITIZE STREQUAL "address")
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+  add_compile_definitions(RAC_SANITIZED=1)
+elseif(RAC_SANITIZE STREQUAL "thread")
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+  add_compile_definitions(RAC_SANITIZED=1 RAC_TSAN=1)
+elseif(NOT RAC_SANITIZE STREQUAL "")
+  message(FATAL_ERROR "RAC_SANITIZE must be '', 'address' or 'thread', not '${RAC_SANITIZE}'")
+endif()

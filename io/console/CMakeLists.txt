@@ -1,0 +1,1 @@
+# io/console (see its issue)

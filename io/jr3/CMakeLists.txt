@@ -1,0 +1,1 @@
+# io/jr3 (see its issue)

@@ -1,0 +1,1 @@
+# io/sim (see its issue)

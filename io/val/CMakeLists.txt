@@ -1,0 +1,1 @@
+# io/val (see its issue)

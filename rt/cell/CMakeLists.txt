@@ -1,0 +1,15 @@
+# rac_cell: the controller itself and the composition root (depends on everything else).
+add_library(rac_cell STATIC doctor.cpp)
+target_include_directories(rac_cell PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(rac_cell PUBLIC rac_rt_core rac_io PRIVATE rac_warnings)
+if(TARGET rac_nnc)
+  target_link_libraries(rac_cell PUBLIC rac_nnc)
+endif()
+add_subdirectory(sampler)  # the 8 kHz JR3 sampler loop
+add_subdirectory(alter)    # the 28 ms ALTER scheduler
+
+add_executable(rac app/rac_main.cpp)
+target_link_libraries(rac PRIVATE rac_cell CLI11::CLI11 rac_warnings)
+
+add_executable(rac-latency tools/rac_latency.cpp)
+target_link_libraries(rac-latency PRIVATE rac_cell CLI11::CLI11 rac_warnings)

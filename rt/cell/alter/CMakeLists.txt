@@ -1,0 +1,1 @@
+# rt/cell/alter (VAL link issue)

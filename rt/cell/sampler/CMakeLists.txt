@@ -1,0 +1,1 @@
+# rt/cell/sampler (JR3 issue)

@@ -1,0 +1,15 @@
+# rac_rt_core: real-time mechanism only (threads, clocks, loops, channels, histograms,
+# deadline monitor). Knows no device and no learning.
+add_library(rac_rt_core STATIC
+  clock.cpp
+  deadline_monitor.cpp
+  futex.cpp
+  latency_histogram.cpp
+  periodic_loop.cpp
+  realtime_thread.cpp
+  rt_capability.cpp
+  shared_memory.cpp
+  sim_clock.cpp
+)
+target_include_directories(rac_rt_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(rac_rt_core PUBLIC rac_moodycamel Threads::Threads rt PRIVATE rac_warnings)

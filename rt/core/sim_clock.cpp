@@ -1,0 +1,161 @@
+#include "rt/core/sim_clock.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <stdexcept>
+#include <utility>
+
+#include "rt/core/futex.hpp"
+
+namespace rac::rt {
+
+using sim_clock_detail::kMagic;
+using sim_clock_detail::kMaxParticipants;
+using sim_clock_detail::kRunning;
+using sim_clock_detail::Shared;
+
+namespace {
+// The calling thread's registration (one clock per thread at most).
+thread_local Shared* tl_shared = nullptr;
+thread_local int tl_slot = -1;
+// A wait on the tick futex is re-checked at this real-time interval, so a shut-down flag
+// written by a crashed master's successor is never missed for long.
+constexpr Nanos kRecheck = 100 * kNanosPerMilli;
+}  // namespace
+
+SimClock::SimClock(Mapping mapping) noexcept : mapping_(std::move(mapping)) {}
+SimClock::SimClock(SimClock&& other) noexcept : Clock(), mapping_(std::move(other.mapping_)) {}
+SimClock::~SimClock() = default;
+
+SimClock SimClock::create(const std::string& name) {
+  Mapping m = Mapping::create_shm(name, sizeof(Shared));
+  auto* s = new (m.data()) Shared{};
+  s->now.store(0);
+  s->magic = kMagic;
+  return SimClock(std::move(m));
+}
+
+SimClock SimClock::open(const std::string& name) {
+  Mapping m = Mapping::open_shm(name, sizeof(Shared));
+  if (static_cast<Shared*>(m.data())->magic != kMagic) {
+    throw SharedMemoryError("shm " + name + " is not a RAC simulated clock (bad magic)");
+  }
+  return SimClock(std::move(m));
+}
+
+Nanos SimClock::now() const noexcept { return shared()->now.load(std::memory_order_acquire); }
+
+bool SimClock::sleep_until(Nanos deadline) noexcept {
+  Shared* s = shared();
+  sim_clock_detail::Slot* slot = (tl_shared == s && tl_slot >= 0) ? &s->slots[tl_slot] : nullptr;
+  if (slot != nullptr) {
+    slot->wake_at.store(deadline, std::memory_order_release);
+    s->waiters.fetch_add(1, std::memory_order_acq_rel);
+    futex_wake_all(s->waiters);
+  }
+  bool alive = true;
+  for (;;) {
+    const std::uint32_t tick = s->tick.load(std::memory_order_acquire);
+    if (s->shutdown.load(std::memory_order_acquire) != 0) {
+      alive = false;
+      break;
+    }
+    if (s->now.load(std::memory_order_acquire) >= deadline) break;
+    futex_wait(s->tick, tick, kRecheck);
+  }
+  if (slot != nullptr) slot->wake_at.store(kRunning, std::memory_order_release);
+  return alive;
+}
+
+SimClock::Registration::Registration(Shared* shared, int slot) noexcept
+    : shared_(shared), slot_(slot) {}
+
+SimClock::Registration::Registration(Registration&& other) noexcept
+    : shared_(std::exchange(other.shared_, nullptr)), slot_(std::exchange(other.slot_, -1)) {}
+
+SimClock::Registration::~Registration() {
+  if (shared_ == nullptr) return;
+  shared_->slots[slot_].in_use.store(0, std::memory_order_release);
+  shared_->waiters.fetch_add(1, std::memory_order_acq_rel);
+  futex_wake_all(shared_->waiters);
+  if (tl_shared == shared_) {
+    tl_shared = nullptr;
+    tl_slot = -1;
+  }
+}
+
+SimClock::Registration SimClock::register_thread() {
+  Shared* s = shared();
+  if (tl_shared != nullptr) throw std::runtime_error("thread already registered on a SimClock");
+  for (int i = 0; i < kMaxParticipants; ++i) {
+    std::uint32_t expected = 0;
+    auto& slot = s->slots[i];
+    slot.wake_at.store(kRunning, std::memory_order_relaxed);
+    if (slot.in_use.compare_exchange_strong(expected, 1, std::memory_order_acq_rel)) {
+      slot.pid.store(static_cast<std::int32_t>(::getpid()), std::memory_order_relaxed);
+      slot.wake_at.store(kRunning, std::memory_order_release);
+      tl_shared = s;
+      tl_slot = i;
+      return Registration(s, i);
+    }
+  }
+  throw std::runtime_error("SimClock " + name() + ": all participant slots are taken");
+}
+
+bool SimClock::wait_until_quiescent(Nanos real_timeout) noexcept {
+  Shared* s = shared();
+  const Nanos give_up = real_clock().now() + real_timeout;
+  for (;;) {
+    const std::uint32_t w = s->waiters.load(std::memory_order_acquire);
+    const Nanos now = s->now.load(std::memory_order_acquire);
+    bool all_waiting = true;
+    for (auto& slot : s->slots) {
+      if (slot.in_use.load(std::memory_order_acquire) == 0) continue;
+      if (slot.wake_at.load(std::memory_order_acquire) <= now) {
+        all_waiting = false;  // running (kRunning < 0) or woken and not yet back asleep
+        break;
+      }
+    }
+    if (all_waiting) return true;
+    const Nanos left = give_up - real_clock().now();
+    if (left <= 0) return false;
+    futex_wait(s->waiters, w, std::min(left, 10 * kNanosPerMilli));
+  }
+}
+
+void SimClock::advance_to(Nanos t) noexcept {
+  Shared* s = shared();
+  if (t > s->now.load(std::memory_order_relaxed)) s->now.store(t, std::memory_order_release);
+  s->tick.fetch_add(1, std::memory_order_acq_rel);
+  futex_wake_all(s->tick);
+}
+
+std::optional<Nanos> SimClock::earliest_wake() const noexcept {
+  std::optional<Nanos> best;
+  for (auto& slot : shared()->slots) {
+    if (slot.in_use.load(std::memory_order_acquire) == 0) continue;
+    const Nanos w = slot.wake_at.load(std::memory_order_acquire);
+    if (w != kRunning && (!best || w < *best)) best = w;
+  }
+  return best;
+}
+
+int SimClock::participants() const noexcept {
+  int n = 0;
+  for (auto& slot : shared()->slots) n += slot.in_use.load(std::memory_order_acquire) != 0;
+  return n;
+}
+
+void SimClock::shut_down() noexcept {
+  Shared* s = shared();
+  s->shutdown.store(1, std::memory_order_release);
+  s->tick.fetch_add(1, std::memory_order_acq_rel);
+  futex_wake_all(s->tick);
+}
+
+bool SimClock::is_shut_down() const noexcept {
+  return shared()->shutdown.load(std::memory_order_acquire) != 0;
+}
+
+}  // namespace rac::rt
