@@ -1,7 +1,15 @@
 # rac_cell: the controller itself and the composition root (depends on everything else).
-add_library(rac_cell STATIC doctor.cpp)
+add_library(rac_cell STATIC
+  doctor.cpp
+  campaign/campaign_plan.cpp
+  campaign/campaign_plots.cpp
+  campaign/campaign_report.cpp
+  faults/inject_spec.cpp
+  safety/safety.cpp
+)
 target_include_directories(rac_cell PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(rac_cell PUBLIC rac_rt_core rac_io PRIVATE rac_warnings)
+target_link_libraries(rac_cell PUBLIC rac_rt_core rac_io tomlplusplus::tomlplusplus
+                                      nlohmann_json::nlohmann_json PRIVATE rac_warnings)
 if(TARGET rac_nnc)
   target_link_libraries(rac_cell PUBLIC rac_nnc)
 endif()

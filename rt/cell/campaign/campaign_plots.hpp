@@ -1,0 +1,23 @@
+#pragma once
+// Plots of a campaign with gnuplot (PNG), like the original's figures: per insertion the
+// forces, the moments and the motion of every step; per campaign the alignment motions per
+// insertion with the learning state marked, and the knowledge base's growth.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "rt/cell/campaign/campaign_report.hpp"
+
+namespace rac::cell {
+
+/// Writes the data files and gnuplot scripts into `dir` and runs gnuplot on them.
+/// @return the PNG files written. @throw std::runtime_error when gnuplot is missing or fails.
+std::vector<std::filesystem::path> write_plots(const std::filesystem::path& dir,
+                                               const CampaignReport& report);
+
+/// Side-by-side plot of several reports of the same campaign (e.g. profile original vs rac):
+/// alignment motions per insertion, one line per report.
+std::filesystem::path write_comparison_plot(const std::filesystem::path& dir,
+                                            const std::vector<CampaignReport>& reports);
+
+}  // namespace rac::cell

@@ -1,0 +1,100 @@
+#pragma once
+// Safety has the last word on every path of the cell.
+//
+// Every condition that must stop the arm trips a cause here: the force or moment limit, a
+// sensor fault, an ALTER abort or near-miss streak, a broken or silent link, the operator's
+// stop or e-stop, a knowledge base error. While any cause is active the cell is in its safe
+// state: the ALTER scheduler sends zero increments (it polls motion_allowed() every cycle),
+// the NNC worker pauses, the drain thread logs the event with its cause and the console
+// tells the operator. No cause touches the knowledge base (the EKB is saved after every
+// accepted pattern, before the next motion), so none loses it.
+//
+// Leaving the safe state is the operator's `reset`, and only for causes whose condition is
+// gone (reset() asks a CauseCheck for each one).
+//
+// Thread rules: trip() is wait-free and allocation-free, callable from any thread including
+// the RT loops. motion_allowed()/active() likewise. reset() and the event reader are for the
+// non-RT supervisor thread. Each cause keeps its own latched record (first trip time, value,
+// count), so several RT threads can trip at once without a shared queue.
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "rt/core/clock.hpp"
+
+namespace rac::cell {
+
+enum class SafetyCause : std::uint8_t {
+  kForceLimit = 0,      // a force component >= force limit or a moment component >= moment limit
+  kSensorFault,         // JR3 stale, DSP watchdog/error bits, saturation
+  kAlterAbort,          // VAL aborted the ALTER link (error code in value)
+  kAlterNearMisses,     // near-miss streak on the ALTER deadline
+  kLinkLost,            // serial line broken, or VAL silent
+  kOperatorStop,        // the operator's `stop`: finish the step, then hold
+  kEmergencyStop,       // the operator's `estop`: safe state now
+  kKnowledgeBaseError,  // the knowledge base could not be saved or is inconsistent
+  kCount
+};
+constexpr int kSafetyCauseCount = static_cast<int>(SafetyCause::kCount);
+
+/// "force_limit", "sensor_fault", ... (the names reports and the console use).
+std::string_view to_string(SafetyCause cause) noexcept;
+
+/// A snapshot of one cause's latched record.
+struct SafetyEvent {
+  SafetyCause cause{};
+  bool active = false;
+  rt::Nanos first_time = 0;  // clock time of the first trip since the last reset
+  double value = 0;          // e.g. the force [lb] that tripped it, or VAL's error code
+  std::uint64_t count = 0;   // trips since the process started
+};
+
+class Safety {
+ public:
+  Safety() = default;
+  Safety(const Safety&) = delete;
+  Safety& operator=(const Safety&) = delete;
+
+  /// Any thread, RT safe. Latches `cause`; the first trip's time and value are kept.
+  void trip(SafetyCause cause, rt::Nanos time, double value = 0) noexcept;
+
+  /// Any thread, RT safe: true when no cause is active.
+  [[nodiscard]] bool motion_allowed() const noexcept {
+    return active_mask_.load(std::memory_order_acquire) == 0;
+  }
+  [[nodiscard]] bool active(SafetyCause cause) const noexcept;
+  [[nodiscard]] std::uint32_t active_mask() const noexcept {
+    return active_mask_.load(std::memory_order_acquire);
+  }
+
+  /// Returns true when the condition behind `cause` is gone (e.g. the force is below the
+  /// limit again, the link is back).
+  using CauseCheck = std::function<bool(SafetyCause)>;
+  struct ResetResult {
+    std::vector<SafetyCause> cleared;
+    std::vector<SafetyCause> still_active;  // their condition is still there
+  };
+  /// Supervisor thread. Clears every active cause whose condition `gone` says is gone.
+  ResetResult reset(const CauseCheck& gone);
+
+  /// Any thread (not RT: copies all records).
+  [[nodiscard]] std::array<SafetyEvent, kSafetyCauseCount> snapshot() const noexcept;
+  /// "force_limit,sensor_fault" or "none".
+  [[nodiscard]] std::string describe_active() const;
+
+ private:
+  struct Record {
+    std::atomic<bool> active{false};
+    std::atomic<rt::Nanos> first_time{0};
+    std::atomic<double> value{0};
+    std::atomic<std::uint64_t> count{0};
+  };
+  std::array<Record, kSafetyCauseCount> records_{};
+  std::atomic<std::uint32_t> active_mask_{0};
+};
+
+}  // namespace rac::cell
