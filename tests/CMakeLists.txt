@@ -3,6 +3,10 @@
 add_library(rac_test_support STATIC support/alloc_counter.cpp support/temp_dir.cpp)
 target_include_directories(rac_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(rac_test_support PUBLIC GTest::gtest PRIVATE rac_warnings)
+# Where tests find our executables and the source tree (RAC_BIN_DIR / RAC_SOURCE_DIR in the
+# environment override these).
+target_compile_definitions(rac_test_support PRIVATE
+  RAC_DEFAULT_BIN_DIR="${CMAKE_BINARY_DIR}/bin" RAC_DEFAULT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # rac_add_gtest(NAME SOURCES a.cpp... LIBS lib... LABELS unit|concurrency|integration|fault)
 function(rac_add_gtest name)
@@ -12,10 +16,16 @@ function(rac_add_gtest name)
   endif()
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} rac_test_support GTest::gtest_main rac_warnings)
-  gtest_discover_tests(${name}
-    DISCOVERY_TIMEOUT 60
-    PROPERTIES LABELS "${T_LABELS}" TIMEOUT ${T_TIMEOUT}
-               ENVIRONMENT "RAC_BIN_DIR=${CMAKE_BINARY_DIR}/bin;RAC_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_LIST ${name}_TESTS
+                       PROPERTIES TIMEOUT ${T_TIMEOUT})
+  # gtest_discover_tests splits a label list into separate arguments, so labels are set by a
+  # file ctest includes after the discovered tests (it sees their list in ${name}_TESTS).
+  set(labels_file "${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake")
+  file(WRITE ${labels_file}
+       "foreach(t IN LISTS ${name}_TESTS)\n"
+       "  set_tests_properties(\"\${t}\" PROPERTIES LABELS \"${T_LABELS}\")\n"
+       "endforeach()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${labels_file})
 endfunction()
 
 add_subdirectory(rt_core)

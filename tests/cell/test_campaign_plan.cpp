@@ -89,3 +89,18 @@ TEST(CampaignPlan, BadFilesNameTheKeyAndReason) {
     }
   }
 }
+
+TEST(CampaignPlan, EveryShippedCampaignLoads) {
+  const auto dir = rac::test::source_dir() / "config" / "campaigns";
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    if (e.path().extension() != ".toml") continue;
+    const auto plan = load_campaign(e.path());
+    EXPECT_FALSE(plan.insertions.empty()) << e.path();
+    ++n;
+  }
+  EXPECT_EQ(n, 8);
+  EXPECT_EQ(load_campaign(dir / "circular-chamfered.toml").insertions.size(), 16u);
+  EXPECT_EQ(load_campaign(dir / "rotational.toml").insertions.size(), 25u);
+  EXPECT_EQ(load_campaign(dir / "random.toml").insertions.size(), 400u);
+}

@@ -23,12 +23,12 @@ TempDir::~TempDir() {
 
 std::filesystem::path bin_dir() {
   if (const char* d = std::getenv("RAC_BIN_DIR")) return d;
-  return std::filesystem::read_symlink("/proc/self/exe").parent_path();
+  return RAC_DEFAULT_BIN_DIR;
 }
 
 std::filesystem::path source_dir() {
   if (const char* d = std::getenv("RAC_SOURCE_DIR")) return d;
-  return std::filesystem::current_path();
+  return RAC_DEFAULT_SOURCE_DIR;
 }
 
 }  // namespace rac::test
