@@ -1,0 +1,228 @@
+#include "io/console/session.hpp"
+
+#include <boost/asio/ip/tcp.hpp>
+#include <boost/asio/local/stream_protocol.hpp>
+#include <boost/asio/read.hpp>
+#include <boost/asio/write.hpp>
+
+namespace rac::console {
+namespace {
+
+namespace asio = boost::asio;
+
+// Same length and every byte compared, so the time taken does not tell how much matched.
+bool token_matches(std::string_view given, std::string_view expected) noexcept {
+  unsigned char diff = given.size() == expected.size() ? 0 : 1;
+  for (std::size_t i = 0; i < given.size(); ++i) {
+    diff |= static_cast<unsigned char>(given[i] ^ expected[i % expected.size()]);
+  }
+  return diff == 0;
+}
+
+std::string cut_to_reply_limit(std::string line) {
+  static constexpr std::string_view kMark = " ...(cut)";
+  if (line.size() > kMaxReplyBytes) {
+    line.resize(kMaxReplyBytes - kMark.size());
+    line += kMark;
+  }
+  return line;
+}
+
+template <class Socket>
+class SocketSession final : public Session {
+ public:
+  SocketSession(ServerCore& core, Socket socket, ClientId id, std::string peer, bool needs_auth)
+      : Session(core, id, std::move(peer), needs_auth), socket_(std::move(socket)) {}
+
+ private:
+  void async_read(char* data, std::size_t size) override {
+    socket_.async_read_some(asio::buffer(data, size),
+                            [self = shared_from_this()](const boost::system::error_code& ec,
+                                                        std::size_t bytes) {
+                              static_cast<SocketSession&>(*self).on_read(ec, bytes);
+                            });
+  }
+  void async_write_front(const std::string& line) override {
+    asio::async_write(socket_, asio::buffer(line),
+                      [self = shared_from_this()](const boost::system::error_code& ec,
+                                                  std::size_t /*bytes*/) {
+                        static_cast<SocketSession&>(*self).on_written(ec);
+                      });
+  }
+  void close_socket() noexcept override {
+    boost::system::error_code ignored;
+    socket_.shutdown(Socket::shutdown_both, ignored);
+    socket_.close(ignored);
+  }
+
+  Socket socket_;
+};
+
+}  // namespace
+
+Session::Session(ServerCore& core, ClientId id, std::string peer, bool needs_auth)
+    : core_(core), id_(id), peer_(std::move(peer)), authenticated_(!needs_auth) {}
+
+void Session::start(const std::optional<Reply>& refusal) {
+  if (refusal) {
+    deliver(format_reply(*refusal));
+    close_after_flush();
+    return;
+  }
+  deliver(format_banner(core_.config.name, !authenticated_));
+  read_more();
+}
+
+void Session::read_more() {
+  if (closing_ || closed_) return;
+  async_read(read_buffer_.data(), read_buffer_.size());
+}
+
+void Session::on_read(const boost::system::error_code& ec, std::size_t bytes) {
+  if (closed_) return;
+  if (ec) {
+    close(ec == asio::error::eof ? "disconnected" : "read failed: " + ec.message());
+    return;
+  }
+  framer_.feed(std::string_view(read_buffer_.data(), bytes),
+               [this](const FramedLine& line) { return on_line(line); });
+  read_more();
+}
+
+bool Session::on_line(const FramedLine& line) {
+  if (closing_ || closed_) return false;
+  if (auto reply = answer(line)) deliver(format_reply(*reply));
+  return !closing_ && !closed_;
+}
+
+std::optional<Reply> Session::answer(const FramedLine& line) {
+  if (line.too_long) {
+    return Reply::error(ErrorCode::kLineTooLong, "line of " + std::to_string(line.length) +
+                                                     " bytes; the limit is " +
+                                                     std::to_string(kMaxLineBytes));
+  }
+  if (auto bad = check_line_bytes(line.text)) return bad;
+  if (is_ignorable(line.text)) return std::nullopt;
+  Tokens tokens = tokenise(line.text);
+  if (!tokens.ok()) return Reply::error(ErrorCode::kBadArguments, tokens.error);
+  if (!authenticated_) return answer_unauthenticated(tokens.words);
+  if (auto builtin = answer_builtin(tokens.words)) return builtin;
+  return core_.registry.dispatch(tokens.words, id_);
+}
+
+std::optional<Reply> Session::answer_unauthenticated(const std::vector<std::string>& words) {
+  const auto& expected = core_.config.tcp->token;
+  if (words.size() == 2 && words[0] == "auth" && token_matches(words[1], expected)) {
+    authenticated_ = true;
+    core_.log("console: client " + std::to_string(id_) + " (" + peer_ + ") authenticated");
+    return Reply::success("authenticated");
+  }
+  const bool tried = !words.empty() && words[0] == "auth";
+  core_.log("console: client " + std::to_string(id_) + " (" + peer_ + ") refused: " +
+            (tried ? "wrong token" : "no auth line"));
+  deliver(format_reply(Reply::error(ErrorCode::kUnauthorised,
+                                    tried ? "wrong token" : "send 'auth <token>' first")));
+  close_after_flush();
+  return std::nullopt;
+}
+
+std::optional<Reply> Session::answer_builtin(const std::vector<std::string>& words) {
+  const std::string& name = words.front();
+  const auto args = std::span<const std::string>(words).subspan(1);
+  if (name == "help") return help_reply(core_.registry, args);
+  if (name == "subscribe") return subscribe(args, true);
+  if (name == "unsubscribe") return subscribe(args, false);
+  if (name == "auth") return Reply::error(ErrorCode::kNotAllowed, "already authenticated");
+  if (name == "quit") {
+    if (!args.empty()) return Reply::error(ErrorCode::kBadArguments, "quit takes no arguments");
+    deliver(format_reply(Reply::success("bye")));
+    close_after_flush();
+    return std::nullopt;
+  }
+  return std::nullopt;
+}
+
+Reply Session::subscribe(std::span<const std::string> topics, bool on) {
+  for (const auto& topic : topics) {
+    if (topic.empty()) return Reply::error(ErrorCode::kBadArguments, "empty topic");
+  }
+  if (topics.empty()) {
+    all_topics_ = on;
+    topics_.clear();
+  } else if (on) {
+    topics_.insert(topics.begin(), topics.end());
+  } else {
+    for (const auto& topic : topics) topics_.erase(topic);
+  }
+  if (all_topics_) return Reply::success("subscribed to all events");
+  std::string list;
+  for (const auto& topic : topics_) list += " " + topic;
+  return Reply::success(topics_.empty() ? "subscribed to no events" : "subscribed to" + list);
+}
+
+bool Session::wants(const std::string& topic) const {
+  return authenticated_ && (all_topics_ || topics_.contains(topic));
+}
+
+void Session::deliver(std::string_view line) {
+  if (closed_) return;
+  std::string framed = cut_to_reply_limit(std::string(line));
+  framed.push_back('\n');
+  if (output_bytes_ + framed.size() > core_.config.max_output_bytes) {
+    close("not reading its replies (" + std::to_string(output_bytes_) +
+          " bytes queued, limit " + std::to_string(core_.config.max_output_bytes) + ")");
+    return;
+  }
+  output_bytes_ += framed.size();
+  output_.push_back(std::move(framed));
+  if (!writing_) {
+    writing_ = true;
+    async_write_front(output_.front());
+  }
+}
+
+void Session::on_written(const boost::system::error_code& ec) {
+  if (closed_) return;
+  if (ec) {
+    close("write failed: " + ec.message());
+    return;
+  }
+  output_bytes_ -= output_.front().size();
+  output_.pop_front();
+  if (!output_.empty()) {
+    async_write_front(output_.front());
+    return;
+  }
+  writing_ = false;
+  if (closing_) close("closed");
+}
+
+void Session::close_after_flush() {
+  closing_ = true;
+  if (!writing_) close("closed");
+}
+
+void Session::close(std::string_view why) {
+  if (closed_) return;
+  closed_ = true;
+  closing_ = true;
+  close_socket();
+  core_.log("console: client " + std::to_string(id_) + " (" + peer_ + ") " + std::string(why));
+  core_.remove(id_);  // may drop the last owner but one: a handler's copy keeps us alive
+}
+
+template <class Socket>
+std::shared_ptr<Session> make_session(ServerCore& core, Socket socket, std::string peer,
+                                      bool needs_auth) {
+  const ClientId id = core.next_id++;
+  return std::make_shared<SocketSession<Socket>>(core, std::move(socket), id, std::move(peer),
+                                                 needs_auth);
+}
+
+template std::shared_ptr<Session> make_session(ServerCore&,
+                                               asio::local::stream_protocol::socket, std::string,
+                                               bool);
+template std::shared_ptr<Session> make_session(ServerCore&, asio::ip::tcp::socket, std::string,
+                                               bool);
+
+}  // namespace rac::console
