@@ -1,0 +1,28 @@
+#include "nnc/learning_state.hpp"
+
+#include <array>
+#include <cctype>
+
+namespace rac::nnc {
+namespace {
+constexpr std::array<std::string_view, 4> kNames = {"ON", "OFF", "START", "STOP"};
+
+bool equal_ignoring_case(std::string_view a, std::string_view b) noexcept {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (std::toupper(static_cast<unsigned char>(a[i])) != b[i]) return false;
+  }
+  return true;
+}
+}  // namespace
+
+std::string_view to_string(LearningState s) noexcept { return kNames[static_cast<std::size_t>(s)]; }
+
+std::optional<LearningState> parse_learning_state(std::string_view text) noexcept {
+  for (std::size_t i = 0; i < kNames.size(); ++i) {
+    if (equal_ignoring_case(text, kNames[i])) return static_cast<LearningState>(i);
+  }
+  return std::nullopt;
+}
+
+}  // namespace rac::nnc
