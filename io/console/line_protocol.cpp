@@ -211,6 +211,13 @@ bool is_ignorable(std::string_view line) noexcept {
   return true;
 }
 
+bool expects_reply(std::string_view line) {
+  if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+  if (line.size() > kMaxLineBytes) return true;
+  if (check_line_bytes(line)) return true;
+  return !is_ignorable(line);
+}
+
 Tokens tokenise(std::string_view line) { return Tokeniser(line).run(); }
 
 std::string quote_word(std::string_view word) {

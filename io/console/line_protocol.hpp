@@ -110,6 +110,11 @@ struct Reply {
 /// Empty, only blanks, or a '#' comment: such a line is ignored and gets no reply.
 [[nodiscard]] bool is_ignorable(std::string_view line) noexcept;
 
+/// Whether the server answers this line (a line as sent, without its '\n'; a trailing '\r' is
+/// ignored): false only for lines is_ignorable() accepts and that pass the length and byte
+/// checks. Clients use it to know whether to wait for a reply.
+[[nodiscard]] bool expects_reply(std::string_view line);
+
 /// The words of a line, or the reason the line does not tokenise.
 struct Tokens {
   std::vector<std::string> words;

@@ -1,0 +1,100 @@
+#include "io/console/rac_console/interactive_mode.hpp"
+
+#include <editline/readline.h>
+#include <poll.h>
+#include <unistd.h>
+
+#include <array>
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+
+#include "io/console/line_protocol.hpp"
+#include "io/console/rac_console/pipe_mode.hpp"
+
+namespace rac::console::tool {
+namespace {
+
+constexpr const char* kPrompt = "rac> ";
+constexpr int kHistoryLines = 1000;
+
+// libedit's callback interface takes a plain function, so the session it serves is a global;
+// there is only ever one interactive session per process.
+struct Interactive {
+  ClientConnection* connection = nullptr;
+  bool done = false;
+  bool lost = false;
+  bool quitting = false;
+};
+Interactive g_session;
+
+std::string history_path() {
+  const char* home = std::getenv("HOME");
+  return home != nullptr ? std::string(home) + "/.rac_console_history" : std::string();
+}
+
+// Print a line from the server above the prompt and redraw the prompt with the text typed.
+void print_above_prompt(const std::string& line) {
+  std::fputs("\r\033[K", stdout);
+  std::fputs(line.c_str(), stdout);
+  std::fputs("\n", stdout);
+  std::fflush(stdout);
+  rl_forced_update_display();
+}
+
+void on_input_line(char* raw) {
+  if (raw == nullptr) {  // Ctrl-D
+    std::fputs("\n", stdout);
+    g_session.done = true;
+    return;
+  }
+  const std::string line(raw);
+  std::free(raw);  // NOLINT(cppcoreguidelines-no-malloc): libedit allocates with malloc
+  if (!expects_reply(line)) return;
+  add_history(line.c_str());
+  const Tokens tokens = tokenise(line);
+  g_session.quitting = tokens.ok() && tokens.words.size() == 1 && tokens.words[0] == "quit";
+  if (!g_session.connection->send_line(line)) {
+    g_session.lost = true;
+    g_session.done = true;
+  }
+}
+
+void drain_server() {
+  if (!g_session.connection->read_available()) {
+    g_session.lost = !g_session.quitting;
+    g_session.done = true;
+  }
+  while (auto line = g_session.connection->pop_line()) print_above_prompt(*line);
+}
+
+}  // namespace
+
+int run_interactive_mode(ClientConnection& connection) {
+  g_session = Interactive{&connection};
+  const std::string history = history_path();
+  using_history();
+  stifle_history(kHistoryLines);
+  if (!history.empty()) read_history(history.c_str());
+  rl_callback_handler_install(kPrompt, on_input_line);
+  while (!g_session.done) {
+    std::array<pollfd, 2> fds{{{STDIN_FILENO, POLLIN, 0}, {connection.fd(), POLLIN, 0}}};
+    if (::poll(fds.data(), fds.size(), -1) < 0) {
+      if (errno == EINTR) continue;
+      break;
+    }
+    if ((fds[1].revents & (POLLIN | POLLHUP | POLLERR)) != 0) drain_server();
+    if (!g_session.done && (fds[0].revents & (POLLIN | POLLHUP)) != 0) rl_callback_read_char();
+  }
+  rl_callback_handler_remove();
+  if (!history.empty()) write_history(history.c_str());
+  if (g_session.lost) {
+    std::fputs("\rrac-console: the server closed the connection\n", stderr);
+    return kConnectionLost;
+  }
+  return kAllOk;
+}
+
+}  // namespace rac::console::tool

@@ -1,0 +1,66 @@
+#include "io/console/rac_console/pipe_mode.hpp"
+
+#include <iostream>
+
+#include "io/console/line_protocol.hpp"
+
+namespace rac::console::tool {
+namespace {
+
+// The topic of an "EVENT <topic> ..." line.
+std::string event_topic(const std::string& line) {
+  const auto start = line.find(' ') + 1;
+  return line.substr(start, line.find(' ', start) - start);
+}
+
+bool is_quit(const std::string& line) {
+  const Tokens tokens = tokenise(line);
+  return tokens.ok() && tokens.words.size() == 1 && tokens.words[0] == "quit";
+}
+
+}  // namespace
+
+int run_pipe_mode(ClientConnection& connection, std::istream& input, std::ostream& output,
+                  const PipeOptions& options) {
+  bool all_ok = true;
+  std::string command;
+  while (std::getline(input, command)) {
+    if (!expects_reply(command)) continue;
+    if (!connection.send_line(command)) {
+      std::cerr << "rac-console: the server closed the connection\n";
+      return kConnectionLost;
+    }
+    for (;;) {
+      const auto line = connection.read_line();
+      if (!line) {
+        std::cerr << "rac-console: the server closed the connection before replying to '"
+                  << sanitise(command) << "'\n";
+        return kConnectionLost;
+      }
+      output << *line << '\n' << std::flush;
+      const auto kind = classify_server_line(*line);
+      if (kind == ServerLineKind::kEvent) continue;
+      if (kind != ServerLineKind::kOk) all_ok = false;
+      break;
+    }
+    if (is_quit(command)) return all_ok ? kAllOk : kSomeErr;
+  }
+  if (!options.wait_topic.empty()) {
+    for (;;) {
+      const auto line = connection.read_line();
+      if (!line) {
+        std::cerr << "rac-console: the server closed the connection before event '"
+                  << options.wait_topic << "'\n";
+        return kConnectionLost;
+      }
+      output << *line << '\n' << std::flush;
+      if (classify_server_line(*line) == ServerLineKind::kEvent &&
+          event_topic(*line) == options.wait_topic) {
+        break;
+      }
+    }
+  }
+  return all_ok ? kAllOk : kSomeErr;
+}
+
+}  // namespace rac::console::tool
