@@ -1,1 +1,13 @@
-# io/jr3 (see its issue)
+# rac_io_jr3: the JR3 data area (memory map, reader, the two mappings) and the DSP emulation.
+add_library(rac_io_jr3 STATIC
+  data_area.cpp
+  filter_chain.cpp
+  transform.cpp
+  sensor_faults.cpp
+  dsp_emulator.cpp
+  dsp_commands.cpp
+  reader.cpp
+  mapping.cpp
+)
+target_include_directories(rac_io_jr3 PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(rac_io_jr3 PUBLIC rac_rt_core Eigen3::Eigen PRIVATE rac_warnings)
