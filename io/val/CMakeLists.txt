@@ -9,3 +9,16 @@ add_library(rac_io_val STATIC
 )
 target_include_directories(rac_io_val PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(rac_io_val PUBLIC rac_rt_core Boost::boost PRIVATE rac_warnings)
+
+# rac_valsim: the simulated VAL II controller as a library (valsim's loop, and the simulated
+# cell which embeds it lock-step and plugs in its own ArmModel).
+add_library(rac_valsim STATIC
+  sim/arm_model.cpp
+  sim/fault_plan.cpp
+  sim/supervisor_commands.cpp
+  sim/val_simulator.cpp
+)
+target_link_libraries(rac_valsim PUBLIC rac_io_val PRIVATE rac_warnings)
+
+add_executable(valsim sim/valsim_main.cpp)
+target_link_libraries(valsim PRIVATE rac_valsim CLI11::CLI11 rac_warnings)

@@ -1,0 +1,194 @@
+#pragma once
+// The simulated VAL II controller: the robot side of the ALTER line and the supervisor line.
+//
+// It behaves as BRIEF.md says VAL II does. EXECUTE of an ALTER program sends "ALTER
+// starting" and waits for the host's acknowledgement (none within ack_timeout: the program
+// stops with an error). Then every period VAL sends a path request, applies each reply that
+// is complete at VAL by t0 + period to its arm, repeats the request once after a late (or
+// missing, or rejected) reply, and aborts with "reply timeout" after a second consecutive
+// one. ABORT, a fault, or the end of the program's cycle count ends ALTER (abort message or
+// NOALTER).
+//
+// Two ways to drive it, one cycle at a time:
+//  - kRealTime (valsim's own loop): run_cycle() sleeps on the real clock until the cycle
+//    start t0, writes the request byte by byte as each would arrive at `baud` (10 bits per
+//    byte), and times the reply with the same wire model: byte i of the reply arrives at
+//    max(read time, arrival of byte i-1) + byte time.
+//  - kLockStep (embedded in the simulated cell, which owns a SimClock): the caller calls
+//    run_cycle() at each ALTER cycle start; t0 = clock.now(). The request is written at once;
+//    the reply is awaited in real time for at most lockstep_reply_timeout; its simulated
+//    arrival is t0 + W(request) + the host's real turnaround + W(reply). The caller then
+//    advances simulated time to the next cycle start.
+//
+// Thread rule: one thread drives a ValSimulator (not thread safe). Not a real-time component
+// of the host: it may allocate (replies, history); its timing-critical path (pacing the
+// request, reading the reply) makes no allocation.
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "io/val/alter_messages.hpp"
+#include "io/val/frame_codec.hpp"
+#include "io/val/link_timing.hpp"
+#include "io/val/serial_line.hpp"
+#include "io/val/sim/arm_model.hpp"
+#include "io/val/sim/fault_plan.hpp"
+#include "rt/core/clock.hpp"
+
+namespace rac::val {
+
+enum class TimingMode : std::uint8_t { kRealTime, kLockStep };
+
+struct ValSimConfig {
+  LinkTiming alter;                                        // period [ns], baud (0: no wire time)
+  rt::Nanos ack_timeout = 500 * rt::kNanosPerMilli;        // ALTER handshake [ns, real time]
+  rt::Nanos lockstep_reply_timeout = rt::kNanosPerSecond;  // kLockStep only [ns, real time]
+  double max_linear_step = 10.0;  // VAL's limit per reply [mm]; beyond: abort "value out of range"
+  double max_angle_step = 5.0;    // [deg]
+  Pose home;                      // the default arm's start pose
+};
+
+/// Counters since the simulator started (all sessions).
+struct ValStats {
+  std::uint64_t sessions = 0;  // successful ALTER handshakes
+  std::uint64_t cycles = 0;    // ALTER cycles run (requests due, sent or not)
+  std::uint64_t requests = 0;  // requests written (new + repeated)
+  std::uint64_t repeats = 0;   // repeated requests written
+  std::uint64_t applied = 0;   // replies applied
+  std::uint64_t late = 0;      // cycles whose reply was late or missing
+  std::uint64_t aborts = 0;
+  std::uint64_t noalters = 0;
+  std::uint64_t stale_replies = 0;  // replies for another request or after the deadline
+  std::uint64_t bad_messages = 0;   // frames whose data failed parse_message
+  std::uint64_t host_exceptions = 0;
+  FrameStats rx;  // the decoder of host -> VAL bytes
+  std::optional<AbortCode> last_abort;
+};
+
+/// One applied reply, in order (the motion history tests check for duplicates and gaps).
+struct AppliedReply {
+  std::uint64_t session = 0;
+  std::uint64_t cycle = 0;
+  std::uint8_t seq = 0;
+  std::uint8_t flags = 0;
+  Increment values;
+};
+
+/// What one run_cycle() did.
+enum class CycleResult : std::uint8_t {
+  kIdle,        // no ALTER session (nothing sent)
+  kApplied,     // the reply arrived in time and was applied
+  kLate,        // late or missing reply: the request will be repeated
+  kSilent,      // no request sent (silent fault)
+  kAborted,     // VAL aborted the link (see ValStats::last_abort)
+  kEnded,       // NOALTER: the program's cycles are done
+  kLineBroken,  // the ALTER line was closed (break fault): the session ended without a message
+};
+
+class ValSimulator {
+ public:
+  /// Extra supervisor commands (the cell adds PARTS, PLACE, HOME): called with the upper-cased
+  /// verb and the rest of the line; return the reply lines, or nullopt to fall through.
+  using CommandHook = std::function<std::optional<std::vector<std::string>>(std::string_view verb,
+                                                                            std::string_view args)>;
+
+  /// @param alter       the robot side of the ALTER line (e.g. a pty master)
+  /// @param supervisor  the robot side of the supervisor line; may be a closed line (none)
+  /// @param clock       real clock (kRealTime) or the cell's SimClock (kLockStep)
+  ValSimulator(ValSimConfig config, SerialLine alter, SerialLine supervisor, rt::Clock& clock,
+               TimingMode mode);
+  ValSimulator(const ValSimulator&) = delete;
+  ValSimulator& operator=(const ValSimulator&) = delete;
+  ~ValSimulator();
+
+  /// Replaces the arm (not owned; must outlive the simulator). nullptr restores the default.
+  void set_arm(ArmModel* arm) noexcept;
+  void set_command_hook(CommandHook hook) { hook_ = std::move(hook); }
+  /// A control input (valsim's stdin): its lines run like supervisor commands; replies go to
+  /// `out_fd`. -1 disables.
+  void set_control(int in_fd, int out_fd) noexcept;
+
+  /// Runs one monitor command line and returns its reply lines ('*' lines are errors).
+  /// EXECUTE of an ALTER program blocks for the handshake (at most ack_timeout).
+  std::vector<std::string> execute(std::string_view line);
+  /// Reads the supervisor line and the control input for up to `wait` [ns, real time] and
+  /// answers each complete command line. Also drains stray ALTER bytes while no session runs.
+  void service(rt::Nanos wait);
+
+  /// True while an ALTER session runs (run_cycle() then does a cycle).
+  [[nodiscard]] bool alter_active() const noexcept { return active_; }
+  /// Start of the next ALTER cycle [ns on the clock] (kRealTime).
+  [[nodiscard]] rt::Nanos next_cycle_start() const noexcept { return next_t0_; }
+  /// One ALTER cycle (see the class comment). kIdle at once when no session runs.
+  CycleResult run_cycle();
+
+  /// Adds a fault (see fault_plan.hpp); also reachable as the "FAULT <spec>" command.
+  void add_fault(const Fault& f) { faults_.add(f); }
+  [[nodiscard]] const ValStats& stats() const noexcept { return stats_; }
+  [[nodiscard]] const std::vector<AppliedReply>& history() const noexcept { return history_; }
+  [[nodiscard]] Pose pose() const;
+  [[nodiscard]] const ValSimConfig& config() const noexcept { return config_; }
+  /// "STATUS ..." key=value line (also the STATUS command's last line).
+  [[nodiscard]] std::string status_line() const;
+  /// True once QUIT was received (valsim's loop ends).
+  [[nodiscard]] bool quit_requested() const noexcept { return quit_; }
+
+ private:
+  std::vector<std::string> run_command(std::string_view verb, std::string_view args);
+  std::vector<std::string> execute_program(std::string_view args);
+  std::vector<std::string> abort_program();
+  bool handshake(AlterMode mode);
+  void send_request(rt::Nanos t0);
+  void write_junk(std::uint64_t cycle);
+  bool await_reply(rt::Nanos t0, rt::Nanos deadline, PathReply& reply);
+  void feed_alter_bytes(std::span<const std::uint8_t> bytes, rt::Nanos read_time, PathReply* reply,
+                        rt::Nanos* arrival);
+  CycleResult finish_cycle(bool on_time, const PathReply& reply);
+  CycleResult end_session(std::optional<AbortCode> abort);
+  void service_line(SerialLine& line, std::string& pending, int out_fd);
+  void poll_inputs(rt::Nanos wait);
+  bool poll_until(rt::Nanos real_deadline, bool want_alter);
+  void send_message(const Message& m);
+
+  ValSimConfig config_;
+  SerialLine alter_;
+  SerialLine supervisor_;
+  rt::Clock& clock_;
+  TimingMode mode_;
+  PoseIntegrator default_arm_;
+  ArmModel* arm_;
+  CommandHook hook_;
+  FaultPlan faults_;
+  FrameDecoder decoder_;
+  ValStats stats_;
+  std::vector<AppliedReply> history_;
+  int control_in_ = -1;
+  int control_out_ = -1;
+  std::string supervisor_pending_;
+  std::string control_pending_;
+  bool calibrated_ = false;
+  bool quit_ = false;
+  int speed_ = 100;
+  // ALTER session state
+  bool active_ = false;
+  AlterMode mode_alter_;
+  std::string program_;
+  std::uint64_t cycle_ = 0;        // session cycle of the last run_cycle
+  std::uint64_t cycle_limit_ = 0;  // 0: until ABORT
+  std::uint8_t seq_ = 1;
+  std::uint8_t last_applied_ = 0;
+  bool repeat_ = false;
+  int late_streak_ = 0;
+  bool last_bad_ = false;
+  Increment last_offset_;  // non-cumulative: the offset applied last
+  rt::Nanos next_t0_ = 0;
+  rt::Nanos last_arrival_ = 0;         // wire model: arrival of the last host byte [clock ns]
+  std::size_t reply_frame_bytes_ = 0;  // bytes of the frame being received
+  std::uint64_t junk_seed_ = 0x2545F4914F6CDD1DULL;
+};
+
+}  // namespace rac::val
