@@ -4,6 +4,8 @@ add_library(rac_cell STATIC
   campaign/campaign_plan.cpp
   campaign/campaign_plots.cpp
   campaign/campaign_report.cpp
+  config/rac_config.cpp
+  config/toml_reader.cpp
   faults/inject_spec.cpp
   safety/safety.cpp
 )
@@ -13,6 +15,7 @@ target_link_libraries(rac_cell PUBLIC rac_rt_core rac_io tomlplusplus::tomlplusp
 if(TARGET rac_nnc)
   target_link_libraries(rac_cell PUBLIC rac_nnc)
 endif()
+target_compile_definitions(rac_cell PRIVATE RAC_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 add_subdirectory(sampler)  # the 8 kHz JR3 sampler loop
 add_subdirectory(alter)    # the 28 ms ALTER scheduler
 

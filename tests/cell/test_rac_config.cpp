@@ -1,0 +1,58 @@
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "rt/cell/config/rac_config.hpp"
+#include "tests/support/temp_dir.hpp"
+
+using rac::cell::ConfigError;
+using rac::cell::load_rac_config;
+
+TEST(RacConfig, TheShippedFileLoadsAndMatchesTheDefaults) {
+  const auto c = load_rac_config(rac::test::source_dir() / "config" / "rac.toml");
+  const rac::cell::RacConfig d;
+  EXPECT_EQ(c.sensor.filter, d.sensor.filter);
+  EXPECT_DOUBLE_EQ(c.sensor.force_limit_lb, 15.0);
+  EXPECT_DOUBLE_EQ(c.alter.period_ms, 28.0);
+  EXPECT_EQ(c.alter.baud, 38400);
+  EXPECT_EQ(c.threads.alter_cpu, 1);
+  EXPECT_DOUBLE_EQ(c.insertion.end_depth_mm, 12.0);
+  EXPECT_EQ(c.nnc.profile, "original");
+}
+
+TEST(RacConfig, InvalidValuesAreRejectedWithKeyAndReason) {
+  rac::test::TempDir d;
+  const std::pair<const char*, const char*> cases[] = {
+      {"[sensor]\nfilter = 9\n", "sensor.filter: must be 0..6, got 9"},
+      {"[sensor]\nfilter = 2.5\n", "sensor.filter: must be a whole number"},
+      {"[sensor]\nforce_limit_lb = \"high\"\n", "sensor.force_limit_lb: must be a number"},
+      {"[sensor]\nsettle_s = 0.1\n", "sensor.settle_s: must be at least 0.362"},
+      {"[sensor]\nsource = \"usb\"\n", "sensor.source: must be"},
+      {"[alter]\nbaud = 0\n", "alter.baud: must be 1200..921600"},
+      {"[alter]\nperiod = 28\n", "alter.period: unknown key"},
+      {"[threads]\nalter_priority = 50\n", "alter_priority: must be above sampler_priority"},
+      {"[console]\ntcp_port = 7000\n", "console.token: a TCP console needs a token"},
+      {"[gripper]\nforce = 1\n", "gripper: unknown key"},
+      {"sensor = 3\n", "sensor: must be a table"},
+      {"[sensor\n", ":1:"},
+      {"[threads]\nlock_memory = 1\n", "threads.lock_memory: must be true or false"},
+  };
+  for (const auto& [text, why] : cases) {
+    const auto f = d / "rac.toml";
+    std::ofstream(f) << text;
+    try {
+      (void)load_rac_config(f);
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(f.string()), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_THROW(load_rac_config(d / "missing.toml"), ConfigError);
+}
+
+TEST(RacConfig, AdaptiveSettleMayWaitLessThanTheBudget) {
+  rac::test::TempDir d;
+  std::ofstream(d / "rac.toml") << "[sensor]\nsettle_s = 0.2\nadaptive_settle = true\n";
+  EXPECT_DOUBLE_EQ(load_rac_config(d / "rac.toml").sensor.settle_s, 0.2);
+}
