@@ -22,6 +22,16 @@ bool is_quit(const std::string& line) {
 
 int run_pipe_mode(ClientConnection& connection, std::istream& input, std::ostream& output,
                   const PipeOptions& options) {
+  if (!options.wait_topic.empty()) {
+    const auto reply = connection.send_line("subscribe " + quote_word(options.wait_topic))
+                           ? connection.read_reply()
+                           : std::nullopt;
+    if (!reply || classify_server_line(*reply) != ServerLineKind::kOk) {
+      std::cerr << "rac-console: cannot subscribe to '" << options.wait_topic
+                << "': " << reply.value_or("(closed)") << '\n';
+      return kConnectionLost;
+    }
+  }
   bool all_ok = true;
   std::string command;
   while (std::getline(input, command)) {

@@ -14,8 +14,9 @@ namespace rac::console::tool {
 enum ExitStatus : int { kAllOk = 0, kSomeErr = 1, kUsageOrConnect = 2, kConnectionLost = 3 };
 
 struct PipeOptions {
-  /// After the last command, keep printing events until one with this topic arrives (for
-  /// long-running commands: "campaign FILE" then wait for its "campaign" event). Empty: don't.
+  /// Subscribe to this topic first (silently), and after the last command keep printing
+  /// events until one with this topic arrives (for long-running commands: "campaign FILE",
+  /// then wait for its "campaign" event). Empty: don't.
   std::string wait_topic;
 };
 

@@ -1,0 +1,8 @@
+# Console suites: the protocol pieces on their own (unit), and the server with real sockets and
+# the real rac-console process (integration).
+add_library(rac_test_console_fixture STATIC console_fixture.cpp)
+target_link_libraries(rac_test_console_fixture PUBLIC rac_io_console rac_test_support PRIVATE rac_warnings)
+
+rac_add_gtest(rac_test_console_protocol
+  SOURCES test_line_protocol.cpp test_line_framer.cpp test_command_registry.cpp
+  LIBS rac_test_console_fixture LABELS unit)
