@@ -1,5 +1,6 @@
 // The DSP emulator's command words (memory_map.hpp Command): executed at the end of a step,
 // acknowledged by writing 0 (done) or 0xFFFF (-1, rejected) into command_word0.
+#include <Eigen/LU>
 #include <cmath>
 
 #include "io/jr3/dsp_emulator.hpp"
