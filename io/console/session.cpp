@@ -106,7 +106,7 @@ std::optional<Reply> Session::answer(const FramedLine& line) {
   Tokens tokens = tokenise(line.text);
   if (!tokens.ok()) return Reply::error(ErrorCode::kBadArguments, tokens.error);
   if (!authenticated_) return answer_unauthenticated(tokens.words);
-  if (auto builtin = answer_builtin(tokens.words)) return builtin;
+  if (CommandRegistry::is_reserved(tokens.words.front())) return answer_builtin(tokens.words);
   return core_.registry.dispatch(tokens.words, id_);
 }
 
@@ -133,12 +133,10 @@ std::optional<Reply> Session::answer_builtin(const std::vector<std::string>& wor
   if (name == "subscribe") return subscribe(args, true);
   if (name == "unsubscribe") return subscribe(args, false);
   if (name == "auth") return Reply::error(ErrorCode::kNotAllowed, "already authenticated");
-  if (name == "quit") {
-    if (!args.empty()) return Reply::error(ErrorCode::kBadArguments, "quit takes no arguments");
-    deliver(format_reply(Reply::success("bye")));
-    close_after_flush();
-    return std::nullopt;
-  }
+  // quit
+  if (!args.empty()) return Reply::error(ErrorCode::kBadArguments, "quit takes no arguments");
+  deliver(format_reply(Reply::success("bye")));
+  close_after_flush();
   return std::nullopt;
 }
 
@@ -165,7 +163,7 @@ bool Session::wants(const std::string& topic) const {
 }
 
 void Session::deliver(std::string_view line) {
-  if (closed_) return;
+  if (closing_ || closed_) return;  // after quit or a refusal nothing more is sent
   std::string framed = cut_to_reply_limit(std::string(line));
   framed.push_back('\n');
   if (output_bytes_ + framed.size() > core_.config.max_output_bytes) {

@@ -28,6 +28,7 @@ class Session : public std::enable_shared_from_this<Session> {
   /// Send the banner (or, when `refusal` is set, that ERR line and close) and start reading.
   void start(const std::optional<Reply>& refusal = std::nullopt);
   /// Queue one line ('\n' appended). Disconnects the client when its queue would overflow.
+  /// Dropped once the session is closing (after quit or a refusal).
   void deliver(std::string_view line);
   /// Close now; `why` goes to the log.
   void close(std::string_view why);
@@ -46,6 +47,7 @@ class Session : public std::enable_shared_from_this<Session> {
   bool on_line(const FramedLine& line);
   [[nodiscard]] std::optional<Reply> answer(const FramedLine& line);
   [[nodiscard]] std::optional<Reply> answer_unauthenticated(const std::vector<std::string>& words);
+  /// help, subscribe, unsubscribe, auth, quit (the registry's reserved names).
   [[nodiscard]] std::optional<Reply> answer_builtin(const std::vector<std::string>& words);
   Reply subscribe(std::span<const std::string> topics, bool on);
   void close_after_flush();
