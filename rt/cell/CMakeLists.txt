@@ -4,6 +4,7 @@ add_library(rac_cell STATIC
   campaign/campaign_plan.cpp
   campaign/campaign_plots.cpp
   campaign/campaign_report.cpp
+  config/learning_profile_file.cpp
   config/rac_config.cpp
   config/toml_reader.cpp
   faults/inject_spec.cpp

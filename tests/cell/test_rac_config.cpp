@@ -56,3 +56,39 @@ TEST(RacConfig, AdaptiveSettleMayWaitLessThanTheBudget) {
   std::ofstream(d / "rac.toml") << "[sensor]\nsettle_s = 0.2\nadaptive_settle = true\n";
   EXPECT_DOUBLE_EQ(load_rac_config(d / "rac.toml").sensor.settle_s, 0.2);
 }
+
+#include "rt/cell/config/learning_profile_file.hpp"
+
+TEST(LearningProfileFile, OriginalIsTheBriefVerbatim) {
+  const auto p = rac::cell::load_profile(
+      rac::cell::profile_path(rac::test::source_dir() / "config", "original"));
+  EXPECT_EQ(p.name, "original");
+  EXPECT_DOUBLE_EQ(p.learning.network.rho_a, 0.2);
+  EXPECT_DOUBLE_EQ(p.learning.network.rho_ab, 0.7);
+  EXPECT_DOUBLE_EQ(p.learning.network.rho_b, 0.9);
+  EXPECT_DOUBLE_EQ(p.learning.network.beta, 1.0);
+  EXPECT_EQ(p.learning.network.epochs, 2);
+  EXPECT_DOUBLE_EQ(p.learning.selection.learn_factor, 0.1);
+  EXPECT_EQ(p.learning.retrain, rac::nnc::RetrainMode::kFullRebuild);
+  EXPECT_FALSE(p.guards.free_space_rule);
+  EXPECT_FALSE(p.exploration.enabled);
+}
+
+TEST(LearningProfileFile, BadProfilesAreRejected) {
+  rac::test::TempDir d;
+  const std::pair<const char*, const char*> cases[] = {
+      {"[network]\nrho_a = 1.5\n", "network.rho_a: must be 0..1"},
+      {"retrain = \"sometimes\"\n", "retrain: must be"},
+      {"[guards]\nhope = true\n", "guards.hope: unknown key"},
+      {"[network]\nepochs = 0\n", "network.epochs: must be 1..100"},
+  };
+  for (const auto& [text, why] : cases) {
+    std::ofstream(d / "p.toml") << text;
+    try {
+      (void)rac::cell::load_profile(d / "p.toml");
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const rac::cell::ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
+    }
+  }
+}

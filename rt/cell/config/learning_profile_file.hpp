@@ -1,0 +1,56 @@
+#pragma once
+// A learning profile file (config/profiles/<name>.toml): the NNC's rules and parameters plus
+// the cell-level guards and the exploration stage. `original.toml` holds the original cell's
+// rules verbatim with every guard off; `rac.toml` is ours, each change documented there with
+// the figure that justified it.
+//
+//   [network]    alpha beta rho_a rho_ab rho_b epsilon epochs         (Fuzzy ARTMAP)
+//   [selection]  learn_factor force_limit reject_insertion_axis reject_free_space
+//   retrain = "full" | "incremental"
+//   [increments] linear_mm angular_deg
+//   [guards]     free_space_rule reject_contact_loss reject_lift min_f_before_lb
+//                consistent_direction prune_duplicates_distance
+//   [exploration] enabled pitch_mm step_mm max_radius_mm contact_force_lb
+#include <filesystem>
+#include <string>
+
+#include "nnc/learning_profile.hpp"
+#include "nnc/motion.hpp"
+#include "rt/cell/config/toml_reader.hpp"
+
+namespace rac::cell {
+
+/// Guards the original did not have (all off in `original`).
+struct LearningGuards {
+  bool free_space_rule = false;      // in free space descend (Z-) by rule, not by the network
+  bool reject_contact_loss = false;  // no credit when the force fell because contact was lost
+  bool reject_lift = false;          // no credit when the step lifted the tip (X/Y leak into Z)
+  double min_f_before_lb = 0;        // no credit unless F_before is at least this (noise floor)
+  bool consistent_direction = false; // learn a lateral move only if it is away from the push
+  double prune_duplicates_distance = 0;  // skip a pair this close (L1, scaled) to one with the same motion
+};
+
+/// Stage 3: search the face under force control until a chamfer or rim cue appears.
+struct ExplorationConfig {
+  bool enabled = false;
+  double pitch_mm = 1.0;          // spiral pitch (distance between turns)
+  double step_mm = 0.4;           // arc length per step (one increment)
+  double max_radius_mm = 8.0;     // give up beyond this
+  double contact_force_lb = 3.0;  // hold fz near this while searching
+  double cue_lateral_lb = 1.0;    // a lateral force or moment above this is a cue: hand over
+};
+
+struct CellProfile {
+  std::string name;
+  nnc::LearningProfile learning;
+  nnc::MotionIncrements increments;
+  LearningGuards guards;
+  ExplorationConfig exploration;
+};
+
+/// Reads config/profiles/<name>.toml (or a path). @throw ConfigError with key and reason.
+CellProfile load_profile(const std::filesystem::path& file);
+/// The file of a profile name in a config dir: <dir>/profiles/<name>.toml.
+std::filesystem::path profile_path(const std::filesystem::path& config_dir, const std::string& name);
+
+}  // namespace rac::cell
