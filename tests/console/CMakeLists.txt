@@ -8,5 +8,6 @@ rac_add_gtest(rac_test_console_protocol
   LIBS rac_test_console_fixture LABELS unit)
 
 rac_add_gtest(rac_test_console_server
-  SOURCES test_console_server.cpp
+  SOURCES test_console_server.cpp test_console_slow_clients.cpp test_console_socket_file.cpp
+          test_console_tcp.cpp
   LIBS rac_test_console_fixture LABELS integration)
