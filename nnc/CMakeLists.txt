@@ -4,6 +4,8 @@
 add_library(rac_nnc STATIC
   art1.cpp
   controller.cpp
+  csv_reader.cpp
+  derived_pkb.cpp
   ft_scaling.cpp
   fuzzy_art.cpp
   fuzzy_artmap.cpp
@@ -13,9 +15,13 @@ add_library(rac_nnc STATIC
   learning_profile.cpp
   learning_state.cpp
   motion.cpp
+  motion_network.cpp
   selection.cpp
+  slope_encoder.cpp
   text_fields.cpp
 )
 target_include_directories(rac_nnc PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(rac_nnc PUBLIC Eigen3::Eigen rac_rt_core PRIVATE rac_warnings)
 
+
+add_subdirectory(tools)

@@ -39,18 +39,8 @@ NncController::NncController(const LearningProfile& profile, const FtScaling& sc
       scaling_(scaling),
       clock_(clock),
       kb_(copy_with_capacity(kb, profile, scaling)),
-      network_(6, static_cast<Eigen::Index>(kMotionCount), category_capacity(profile),
-               static_cast<Eigen::Index>(kMotionCount), profile.network),
-      motion_code_(Eigen::VectorXd::Zero(static_cast<Eigen::Index>(kMotionCount))) {
-  motion_of_category_.fill(-1);
+      network_(profile.network, category_capacity(profile)) {
   begin_insertion(0, LearningState::kOn);
-}
-
-std::optional<Motion> NncController::motion_of(Eigen::Index category_b) const noexcept {
-  if (category_b < 0 || category_b >= static_cast<Eigen::Index>(kMotionCount)) return std::nullopt;
-  const std::int8_t m = motion_of_category_[static_cast<std::size_t>(category_b)];
-  if (m < 0) return std::nullopt;
-  return static_cast<Motion>(m);
 }
 
 void NncController::begin_insertion(std::uint32_t insertion, LearningState state) noexcept {
@@ -67,37 +57,9 @@ void NncController::begin_insertion(std::uint32_t insertion, LearningState state
   (void)rebuild();
 }
 
-TrainResult NncController::train_pair(const Pattern& pattern, Motion motion) noexcept {
-  motion_code_.setZero();
-  motion_code_[static_cast<Eigen::Index>(index_of(motion))] = 1.0;
-  const TrainResult r = network_.train_one(pattern, motion_code_);
-  if (r.category_b >= 0 && r.category_b < static_cast<Eigen::Index>(kMotionCount)) {
-    auto& slot = motion_of_category_[static_cast<std::size_t>(r.category_b)];
-    if (slot < 0) slot = static_cast<std::int8_t>(index_of(motion));
-  }
-  return r;
-}
-
 RebuildReport NncController::rebuild() noexcept {
-  network_.clear();
-  motion_of_category_.fill(-1);
-  const auto pairs = uses_pkb_only(state_) ? kb_.pkb() : kb_.pairs();
-  RebuildReport report;
-  report.pairs = static_cast<Eigen::Index>(pairs.size());
-  for (int epoch = 0; epoch < profile_.network.epochs; ++epoch) {
-    bool changed = false;
-    for (const KbPair& pair : pairs) {
-      const TrainResult r = train_pair(pair.pattern, pair.motion);
-      changed = changed || !r.stable();
-      if (r.status != TrainStatus::kResonated && r.status != TrainStatus::kNewCategory) {
-        ++report.not_learnt;
-      }
-    }
-    report.converged = !changed;
-  }
-  report.categories = network_.art_a().committed();
-  last_rebuild_ = report;
-  return report;
+  last_rebuild_ = network_.rebuild(uses_pkb_only(state_) ? kb_.pkb() : kb_.pairs());
+  return last_rebuild_;
 }
 
 MotionPrediction NncController::predict(const Wrench& steady) noexcept {
@@ -108,9 +70,9 @@ MotionPrediction NncController::predict(const Wrench& steady) noexcept {
   if (!scaled.finite) {
     out.reason = NoMotionReason::kInvalidWrench;
   } else {
-    const Prediction p = network_.predict(scaled.values);
-    out.category = p.category_a;
-    out.motion = p.ok() ? motion_of(p.category_b) : std::nullopt;
+    const MotionAnswer answer = network_.predict(scaled.values);
+    out.category = answer.category;
+    out.motion = answer.motion;
     out.reason = out.motion ? NoMotionReason::kNone : NoMotionReason::kNoCategory;
   }
   if (!out.motion) ++stats_.no_predictions;
@@ -126,7 +88,7 @@ bool NncController::retrain_after(const KbPair& pair) noexcept {
   if (profile_.retrain == RetrainMode::kFullRebuild) {
     (void)rebuild();
   } else {
-    const TrainResult r = train_pair(pair.pattern, pair.motion);
+    const TrainResult r = network_.train(pair.pattern, pair.motion);
     learnt = r.status == TrainStatus::kResonated || r.status == TrainStatus::kNewCategory;
   }
   const rt::Nanos spent = clock_.now() - start;

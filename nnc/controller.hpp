@@ -27,6 +27,7 @@
 #include "nnc/knowledge_base.hpp"
 #include "nnc/learning_profile.hpp"
 #include "nnc/learning_state.hpp"
+#include "nnc/motion_network.hpp"
 #include "nnc/selection.hpp"
 #include "rt/core/clock.hpp"
 
@@ -74,7 +75,8 @@ enum class LearnSkip : std::uint8_t {
   kNone = 0,               ///< learnt (or the decision was not "learn")
   kStateInhibits = 1,      ///< learning state OFF or STOP
   kKnowledgeBaseFull = 2,  ///< capacity reached
-  kNetworkRejected = 3,    ///< incremental mode only: train_one did not learn it
+  kNetworkRejected = 3,    ///< incremental mode: the pair is in the EKB but the network's
+                           ///< train_one did not learn it (shutdown/full); a rebuild will
 };
 
 struct StepOutcome {
@@ -82,14 +84,6 @@ struct StepOutcome {
   bool learnt = false;  ///< the pair joined the EKB and the network was retrained
   LearnSkip skip = LearnSkip::kNone;
   std::uint8_t clamped_mask = 0;  ///< axes of `before` clamped when scaled
-};
-
-/// What the last (re)build of the network did.
-struct RebuildReport {
-  Eigen::Index pairs = 0;       ///< pairs presented per epoch
-  Eigen::Index categories = 0;  ///< ART_a categories afterwards
-  Eigen::Index not_learnt = 0;  ///< presentations that were not learnt (shutdown, full)
-  bool converged = false;       ///< the last epoch changed nothing
 };
 
 class NncController {
@@ -116,28 +110,27 @@ class NncController {
   RebuildReport rebuild() noexcept;
 
   [[nodiscard]] const KnowledgeBase& knowledge_base() const noexcept { return kb_; }
-  [[nodiscard]] const FuzzyArtmap& network() const noexcept { return network_; }
+  [[nodiscard]] const MotionNetwork& network() const noexcept { return network_; }
   [[nodiscard]] const NncStats& stats() const noexcept { return stats_; }
   [[nodiscard]] LearningState state() const noexcept { return state_; }
   [[nodiscard]] const LearningProfile& profile() const noexcept { return profile_; }
   [[nodiscard]] const RebuildReport& last_rebuild() const noexcept { return last_rebuild_; }
-  /// The motion ART_b category `category_b` stands for (the first motion that created it).
-  [[nodiscard]] std::optional<Motion> motion_of(Eigen::Index category_b) const noexcept;
+  /// Predicts for an already scaled pattern, without touching the statistics.
+  [[nodiscard]] MotionAnswer classify(const Pattern& pattern) noexcept {
+    return network_.predict(pattern);
+  }
 
  private:
-  TrainResult train_pair(const Pattern& pattern, Motion motion) noexcept;
   bool retrain_after(const KbPair& pair) noexcept;
 
   LearningProfile profile_;
   FtScaling scaling_;
   const rt::Clock& clock_;
   KnowledgeBase kb_;
-  FuzzyArtmap network_;
+  MotionNetwork network_;
   LearningState state_ = LearningState::kOn;
   NncStats stats_;
   RebuildReport last_rebuild_;
-  Eigen::VectorXd motion_code_;  // one-hot over kAllMotions (ART_b input before coding)
-  std::array<std::int8_t, kMotionCount> motion_of_category_{};  // -1 = none
 };
 
 }  // namespace rac::nnc
