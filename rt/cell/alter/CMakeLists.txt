@@ -1,1 +1,3 @@
-# rt/cell/alter (VAL link issue)
+# rt/cell/alter: the 28 ms ALTER scheduler (the original cell's slave PC), part of rac_cell.
+target_sources(rac_cell PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/alter_scheduler.cpp)
+target_link_libraries(rac_cell PUBLIC rac_io_val)
