@@ -1,0 +1,95 @@
+#include "rt/cell/sampler/steady_state_capture.hpp"
+
+#include <cmath>
+
+namespace rac::cell {
+namespace {
+const CaptureConfig& validated(const CaptureConfig& c) {
+  c.validate();
+  return c;
+}
+}  // namespace
+
+SteadyStateCapture::SteadyStateCapture(Sampler& sampler, rt::Clock& clock,
+                                       const CaptureConfig& config)
+    : sampler_(sampler), clock_(clock), config_(validated(config)), window_(config.window) {}
+
+void SteadyStateCapture::drain_old() noexcept {
+  while (sampler_.capture_feed().try_pop()) {
+  }
+}
+
+void SteadyStateCapture::add(const WrenchSample& s) noexcept {
+  window_[head_] = s;
+  head_ = (head_ + 1) % window_.size();
+  if (filled_ < window_.size()) ++filled_;
+}
+
+void SteadyStateCapture::summarise(SpatialPattern& out) const noexcept {
+  out.samples = filled_;
+  out.flags = 0;
+  jr3::Wrench sum = jr3::Wrench::Zero();
+  for (std::size_t i = 0; i < filled_; ++i) {
+    sum += window_[i].wrench();
+    out.flags |= window_[i].flags;
+  }
+  const double n = filled_ == 0 ? 1.0 : static_cast<double>(filled_);
+  out.mean = sum / n;
+  jr3::Wrench var = jr3::Wrench::Zero();
+  for (std::size_t i = 0; i < filled_; ++i) {
+    var += (window_[i].wrench() - out.mean).cwiseAbs2();
+  }
+  out.spread = (var / n).cwiseSqrt();
+  out.max_spread = out.spread.maxCoeff();
+  out.steady = filled_ == window_.size() && out.max_spread < config_.steady_spread &&
+               (out.flags & sample_flag::kUntrusted) == 0;
+}
+
+SpatialPattern SteadyStateCapture::capture() noexcept {
+  SpatialPattern out;
+  sampler_.arm_capture(false);
+  drain_old();
+  head_ = 0;
+  filled_ = 0;
+  const rt::Nanos start = clock_.now();
+  const rt::Nanos settled = start + config_.settle;
+  sampler_.arm_capture(true);
+  bool settled_window = false;  // the window holds only samples from after the settle time
+  for (;;) {
+    while (auto s = sampler_.capture_feed().try_pop()) {
+      if (s->t < start) continue;
+      if (!config_.adaptive && s->t < settled) continue;
+      add(*s);
+      settled_window = filled_ == window_.size() && window_[head_].t >= settled;
+    }
+    const rt::Nanos now = clock_.now();
+    if (filled_ == window_.size()) {
+      summarise(out);
+      if (config_.adaptive && out.steady) {
+        out.end = SpatialPattern::End::kAdaptive;
+        break;
+      }
+      if (!config_.adaptive || settled_window) {
+        out.end = SpatialPattern::End::kSettled;
+        break;
+      }
+    }
+    if (now - start >= config_.max_wait) {
+      summarise(out);
+      out.steady = false;
+      out.end = SpatialPattern::End::kTimeout;
+      break;
+    }
+    if (!clock_.sleep_until(now + config_.poll)) {
+      summarise(out);
+      out.steady = false;
+      out.end = SpatialPattern::End::kTimeout;
+      break;
+    }
+  }
+  sampler_.arm_capture(false);
+  out.waited = clock_.now() - start;
+  return out;
+}
+
+}  // namespace rac::cell

@@ -1,0 +1,63 @@
+#pragma once
+// The NNC's "spatial pattern": the steady F/T reading after a move (BRIEF: wait for the
+// transient to settle, then read the final value).
+//
+// Design (no lock between the RT sampler and the NNC worker): the capture owns a preallocated
+// window and consumes the sampler's capture feed, a dedicated SPSC channel the sampler only
+// fills while a capture is armed (so between moves it costs the sampler one relaxed load).
+// capture() arms the feed, throws away anything older than its start, and waits on the
+// rac::rt::Clock (real or simulated) in `poll` steps:
+//  - fixed mode: samples taken at or after start + settle fill the window; when it holds
+//    `window` samples the result is their mean and standard deviation (kSettled);
+//  - adaptive mode: every sample since the start goes through a sliding window; as soon as
+//    the window is full and its largest standard deviation is under steady_spread the wait
+//    ends early (kAdaptive); otherwise it ends like fixed mode at settle + window;
+//  - after max_wait without a full window: kTimeout, steady = false.
+// `steady` says whether the spread is under steady_spread and no untrusted flag was seen.
+//
+// Threads: one non-RT thread (the NNC worker) calls capture(); it blocks (sleeps on the clock)
+// and allocates nothing after construction. One capture per sampler at a time.
+#include <cstdint>
+#include <vector>
+
+#include "rt/cell/sampler/sampler.hpp"
+#include "rt/core/clock.hpp"
+
+namespace rac::cell {
+
+struct SpatialPattern {
+  enum class End : std::uint8_t { kSettled, kAdaptive, kTimeout };
+  jr3::Wrench mean = jr3::Wrench::Zero();    // [lb, lb·in]
+  jr3::Wrench spread = jr3::Wrench::Zero();  // standard deviation over the window
+  double max_spread = 0;                     // largest of spread
+  std::size_t samples = 0;                   // samples in the window
+  rt::Nanos waited = 0;                      // from the call to the end [ns]
+  std::uint32_t flags = 0;                   // OR of the window's sample flags
+  bool steady = false;
+  End end = End::kTimeout;
+};
+
+class SteadyStateCapture {
+ public:
+  /// @throw SamplerConfigError on a bad config. Allocates the window (setup time).
+  SteadyStateCapture(Sampler& sampler, rt::Clock& clock, const CaptureConfig& config);
+
+  /// Blocks until the pattern is taken (see above). Call right after the move ends.
+  SpatialPattern capture() noexcept;
+
+  [[nodiscard]] const CaptureConfig& config() const noexcept { return config_; }
+
+ private:
+  void drain_old() noexcept;
+  void add(const WrenchSample& s) noexcept;
+  void summarise(SpatialPattern& out) const noexcept;
+
+  Sampler& sampler_;
+  rt::Clock& clock_;
+  CaptureConfig config_;
+  std::vector<WrenchSample> window_;  // ring of config_.window samples, preallocated
+  std::size_t head_ = 0;
+  std::size_t filled_ = 0;
+};
+
+}  // namespace rac::cell

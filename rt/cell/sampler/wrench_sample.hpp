@@ -1,0 +1,42 @@
+#pragma once
+// What the 8 kHz sampler publishes: one WrenchSample per cycle, into the telemetry ring and
+// the "latest" mailbox (sampler.hpp). Trivially copyable (the mailbox copies it on an RT
+// thread), so the wrench is stored as an array; wrench() gives the Eigen view.
+#include <array>
+#include <cstdint>
+
+#include "io/jr3/memory_map.hpp"
+#include "rt/core/clock.hpp"
+
+namespace rac::cell {
+
+/// Bits of WrenchSample::flags.
+namespace sample_flag {
+constexpr std::uint32_t kSaturated = 1u << 0;       // a DSP saturation error bit is set (live)
+constexpr std::uint32_t kNearSaturation = 1u << 1;  // a DSP near-saturation warning (live)
+constexpr std::uint32_t kOverForceLimit = 1u << 2;  // LATCHED: a component reached its limit
+constexpr std::uint32_t kStale = 1u << 3;           // count1 or count_x stopped (live)
+constexpr std::uint32_t kDspError = 1u << 4;        // watchdog/memory/CRC/sensor-change (live)
+constexpr std::uint32_t kSensorFault = 1u << 5;     // LATCHED: stale, DSP error or saturation
+constexpr std::uint32_t kReadFailed = 1u << 6;      // every read attempt was torn this cycle
+constexpr std::uint32_t kNewData = 1u << 7;         // count1 advanced since the last cycle
+constexpr std::uint32_t kTaring = 1u << 8;          // a host-side tare is averaging
+constexpr std::uint32_t kOverForceNow = 1u << 9;    // this sample itself is over a limit (live)
+/// Flags that mean the reading must not be trusted for learning.
+constexpr std::uint32_t kUntrusted = kSaturated | kStale | kDspError | kSensorFault | kReadFailed;
+}  // namespace sample_flag
+
+struct WrenchSample {
+  std::uint64_t seq = 0;      // sampler cycle number, from 0
+  rt::Nanos t = 0;            // cycle time on the sampler's clock [ns]
+  std::array<double, 6> w{};  // host-compensated wrench: fx fy fz [lb], mx my mz [lb·in]
+  std::uint16_t count1 = 0;   // DSP count1 of the reading
+  std::uint32_t flags = 0;    // sample_flag bits
+
+  [[nodiscard]] jr3::Wrench wrench() const noexcept {
+    return Eigen::Map<const jr3::Wrench>(w.data());
+  }
+  [[nodiscard]] bool has(std::uint32_t flag) const noexcept { return (flags & flag) != 0; }
+};
+
+}  // namespace rac::cell
