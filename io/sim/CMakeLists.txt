@@ -1,1 +1,16 @@
-# io/sim (see its issue)
+# rac_sim: the simulated cell's physics (quasi-static peg-in-hole contact, the PUMA's motion
+# errors, the JR3's sensor physics) and the `cellsim` process that composes them with the
+# simulated VAL II controller (io/val) and the JR3 DSP emulation (io/jr3).
+add_library(rac_sim STATIC
+  config_error.cpp
+  section.cpp
+  parts.cpp
+  contact_model.cpp
+)
+target_include_directories(rac_sim PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(rac_sim PRIVATE RAC_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+target_link_libraries(rac_sim PUBLIC rac_rt_core Eigen3::Eigen tomlplusplus::tomlplusplus
+                      PRIVATE rac_warnings)
+
+add_executable(cellsim cellsim_main.cpp probe_command.cpp)
+target_link_libraries(cellsim PRIVATE rac_sim CLI11::CLI11 rac_warnings)
