@@ -76,7 +76,10 @@ bool FuzzyArt::learn(Eigen::Index j) noexcept {
   bool changed = false;
   double norm = 0.0;
   for (Eigen::Index i = 0; i < w.size(); ++i) {
-    const double updated = beta_ * std::min(input[i], w[i]) + (1.0 - beta_) * w[i];
+    // β (I ∧ w) + (1 - β) w written as w - β (w - I ∧ w): with rounding it can never exceed
+    // w (weights never increase), and fast learning (β = 1) takes I ∧ w exactly.
+    const double fuzzy_and = std::min(input[i], w[i]);
+    const double updated = beta_ == 1.0 ? fuzzy_and : w[i] - beta_ * (w[i] - fuzzy_and);
     changed = changed || updated != w[i];
     w[i] = updated;
     norm += updated;

@@ -1,0 +1,140 @@
+// Fuzzy ART equations on vectors small enough to check on paper (α = 0.5, M = 2).
+#include <gtest/gtest.h>
+
+#include "nnc/complement_code.hpp"
+#include "nnc/errors.hpp"
+#include "nnc/fuzzy_art.hpp"
+
+namespace rac::nnc {
+namespace {
+
+Eigen::VectorXd coded(double x0, double x1) {
+  Eigen::VectorXd x(2);
+  x << x0, x1;
+  Eigen::VectorXd out(4);
+  complement_code(x, out);
+  return out;
+}
+
+TEST(FuzzyArt, ComplementCodingAppendsOneMinusX) {
+  const Eigen::VectorXd i = coded(0.2, 0.6);
+  EXPECT_DOUBLE_EQ(i[0], 0.2);
+  EXPECT_DOUBLE_EQ(i[1], 0.6);
+  EXPECT_DOUBLE_EQ(i[2], 0.8);
+  EXPECT_DOUBLE_EQ(i[3], 0.4);
+  EXPECT_DOUBLE_EQ(i.sum(), 2.0);  // |I| = M
+}
+
+TEST(FuzzyArt, UncommittedChoiceIsMOverAlphaPlusTwoM) {
+  const FuzzyArt art(2, 4, 0.5, 1.0);
+  EXPECT_DOUBLE_EQ(art.uncommitted_choice(), 2.0 / 4.5);
+}
+
+TEST(FuzzyArt, FirstInputCommitsANodeThatCopiesIt) {
+  FuzzyArt art(2, 4, 0.5, 0.3);  // β < 1 still commits fast: w = I
+  const Eigen::VectorXd i = coded(0.2, 0.6);
+  const auto out = art.present(i, 0.9);
+  EXPECT_EQ(out.node, 0);
+  EXPECT_TRUE(out.committed);
+  EXPECT_EQ(art.committed(), 1);
+  EXPECT_EQ(Eigen::VectorXd(art.weights(0)), i);
+  EXPECT_DOUBLE_EQ(art.weight_norm(0), 2.0);
+}
+
+TEST(FuzzyArt, ChoiceAndMatchFollowThePaper) {
+  FuzzyArt art(2, 4, 0.5, 1.0);
+  const Eigen::VectorXd first = coded(0.2, 0.6);
+  (void)art.present(first, 0.0);
+  const Eigen::VectorXd second = coded(0.4, 0.5);  // I ∧ w0 = (0.2, 0.5, 0.6, 0.4), |.| = 1.7
+  art.begin_search(second);
+  EXPECT_DOUBLE_EQ(art.choice(0), 1.7 / (0.5 + 2.0));
+  EXPECT_DOUBLE_EQ(art.match(0), 1.7 / 2.0);
+  EXPECT_EQ(art.next_choice(), 0);  // 0.68 beats T_u = 0.444
+}
+
+TEST(FuzzyArt, FastLearningTakesTheFuzzyAnd) {
+  FuzzyArt art(2, 4, 0.5, 1.0);
+  const Eigen::VectorXd first = coded(0.2, 0.6);
+  (void)art.present(first, 0.0);
+  const Eigen::VectorXd second = coded(0.4, 0.5);
+  const auto out = art.present(second, 0.8);  // match 0.85 >= 0.8: resonance
+  EXPECT_EQ(out.node, 0);
+  EXPECT_FALSE(out.committed);
+  EXPECT_TRUE(out.changed);
+  Eigen::VectorXd expected(4);
+  expected << 0.2, 0.5, 0.6, 0.4;
+  EXPECT_TRUE(Eigen::VectorXd(art.weights(0)).isApprox(expected));
+  EXPECT_DOUBLE_EQ(art.weight_norm(0), 1.7);
+}
+
+TEST(FuzzyArt, SlowRecodeMixesOldAndNewWeights) {
+  FuzzyArt art(2, 4, 0.5, 0.5);
+  const Eigen::VectorXd first = coded(0.2, 0.6);
+  (void)art.present(first, 0.0);
+  const Eigen::VectorXd second = coded(0.4, 0.5);
+  (void)art.present(second, 0.8);
+  Eigen::VectorXd expected(4);  // 0.5 (0.2 0.5 0.6 0.4) + 0.5 (0.2 0.6 0.8 0.4)
+  expected << 0.2, 0.55, 0.7, 0.4;
+  EXPECT_TRUE(Eigen::VectorXd(art.weights(0)).isApprox(expected));
+  EXPECT_NEAR(art.weight_norm(0), 1.85, 1e-12);
+}
+
+TEST(FuzzyArt, VigilanceFailureResetsAndCommitsANewNode) {
+  FuzzyArt art(2, 4, 0.5, 1.0);
+  const Eigen::VectorXd first = coded(0.2, 0.6);
+  (void)art.present(first, 0.0);
+  const Eigen::VectorXd second = coded(0.4, 0.5);
+  const auto out = art.present(second, 0.9);  // match 0.85 < 0.9
+  EXPECT_EQ(out.node, 1);
+  EXPECT_TRUE(out.committed);
+  EXPECT_EQ(Eigen::VectorXd(art.weights(0)), first);  // untouched
+}
+
+TEST(FuzzyArt, TiesGoToTheLowestIndex) {
+  FuzzyArt art(2, 4, 0.5, 1.0);
+  const Eigen::VectorXd left = coded(0.2, 0.5);
+  const Eigen::VectorXd right = coded(0.8, 0.5);
+  (void)art.present(left, 1.0);
+  (void)art.present(right, 1.0);
+  ASSERT_EQ(art.committed(), 2);
+  const Eigen::VectorXd middle = coded(0.5, 0.5);  // overlap 1.7 with both, |w| = 2 both
+  art.begin_search(middle);
+  EXPECT_DOUBLE_EQ(art.choice(0), art.choice(1));
+  EXPECT_EQ(art.next_choice(), 0);
+  art.reset(0);
+  EXPECT_EQ(art.next_choice(), 1);
+}
+
+TEST(FuzzyArt, UncommittedNodeCanWinBeforeEveryCommittedNodeIsReset) {
+  FuzzyArt art(2, 4, 0.5, 1.0);
+  const Eigen::VectorXd first = coded(0.2, 0.6);
+  (void)art.present(first, 0.0);
+  const Eigen::VectorXd far = coded(0.9, 0.1);  // overlap 0.8, T0 = 0.32 < T_u = 0.444
+  art.begin_search(far);
+  EXPECT_DOUBLE_EQ(art.choice(0), 0.8 / 2.5);
+  EXPECT_EQ(art.next_choice(), FuzzyArt::kUncommitted);
+  const auto out = art.present(far, 0.0);  // even with ρ = 0 the new node wins
+  EXPECT_TRUE(out.committed);
+  EXPECT_EQ(out.node, 1);
+}
+
+TEST(FuzzyArt, FullModuleReportsNoNode) {
+  FuzzyArt art(2, 1, 0.5, 1.0);
+  const Eigen::VectorXd first = coded(0.2, 0.6);
+  (void)art.present(first, 1.0);
+  const Eigen::VectorXd other = coded(0.9, 0.1);
+  const auto out = art.present(other, 1.0);
+  EXPECT_EQ(out.node, FuzzyArt::kNone);
+  EXPECT_EQ(art.committed(), 1);
+}
+
+TEST(FuzzyArt, RejectsParametersOutOfRange) {
+  EXPECT_THROW(FuzzyArt(0, 4, 0.5, 1.0), ParameterError);
+  EXPECT_THROW(FuzzyArt(2, 0, 0.5, 1.0), ParameterError);
+  EXPECT_THROW(FuzzyArt(2, 4, 0.0, 1.0), ParameterError);
+  EXPECT_THROW(FuzzyArt(2, 4, 0.5, 0.0), ParameterError);
+  EXPECT_THROW(FuzzyArt(2, 4, 0.5, 1.5), ParameterError);
+}
+
+}  // namespace
+}  // namespace rac::nnc
