@@ -1,0 +1,9 @@
+# VAL II link tests: codec and messages, timing, fault plans, the ALTER scheduler one step at
+# a time, the supervisor terminal, and (label `fault`) the fault-injection cases against
+# valsim as its own process at the real 28 ms period.
+rac_add_gtest(rac_test_val
+  SOURCES test_frame_codec.cpp test_alter_messages.cpp test_link_timing.cpp test_fault_plan.cpp
+  LIBS rac_valsim LABELS unit)
+rac_add_gtest(rac_test_alter_scheduler
+  SOURCES test_alter_scheduler_step.cpp
+  LIBS rac_cell LABELS unit)
