@@ -2,5 +2,6 @@
 # the rac-nnc tool (run as a real process).
 rac_add_gtest(rac_test_nnc
   SOURCES test_fuzzy_art.cpp test_fuzzy_artmap.cpp test_art1.cpp test_properties.cpp
-          test_selection.cpp test_motion_scaling.cpp
+          test_selection.cpp test_motion_scaling.cpp test_kb_file.cpp
+          test_controller.cpp
   LIBS rac_nnc LABELS unit)
