@@ -1,10 +1,10 @@
-# JR3: memory map, DSP emulation, filters, reader, mappings, jr3sim, and the sampler.
-set(RAC_SAMPLER_SOURCES
-  ${PROJECT_SOURCE_DIR}/rt/cell/sampler/sampler_config.cpp
-  ${PROJECT_SOURCE_DIR}/rt/cell/sampler/sampler.cpp
-  ${PROJECT_SOURCE_DIR}/rt/cell/sampler/steady_state_capture.cpp)
+#JR3 : memory map, DSP emulation, filters, reader, mappings, jr3sim, and the sampler.
+set(RAC_SAMPLER_SOURCES ${PROJECT_SOURCE_DIR} / rt / cell / sampler /
+    sampler_config.cpp ${PROJECT_SOURCE_DIR} / rt / cell / sampler /
+    sampler.cpp ${PROJECT_SOURCE_DIR} / rt / cell / sampler / steady_state_capture.cpp)
 
-rac_add_gtest(rac_test_jr3_filters
-  SOURCES test_filter_chain.cpp
-  LIBS rac_io_jr3 LABELS unit)
-add_dependencies(rac_test_jr3_filters jr3sim)
+    rac_add_gtest(rac_test_jr3_filters SOURCES test_filter_chain.cpp LIBS rac_io_jr3 LABELS unit)
+        add_dependencies(rac_test_jr3_filters jr3sim)
+
+            rac_add_gtest(rac_test_jr3_reader SOURCES test_reader_torn.cpp LIBS rac_io_jr3 LABELS
+                          "unit;concurrency")
