@@ -1,10 +1,20 @@
-#JR3 : memory map, DSP emulation, filters, reader, mappings, jr3sim, and the sampler.
-set(RAC_SAMPLER_SOURCES ${PROJECT_SOURCE_DIR} / rt / cell / sampler /
-    sampler_config.cpp ${PROJECT_SOURCE_DIR} / rt / cell / sampler /
-    sampler.cpp ${PROJECT_SOURCE_DIR} / rt / cell / sampler / steady_state_capture.cpp)
+# JR3: memory map, DSP emulation, filters, reader, mappings, jr3sim, and the sampler.
+rac_add_gtest(rac_test_jr3_filters
+  SOURCES test_filter_chain.cpp
+  LIBS rac_io_jr3 LABELS unit)
+add_dependencies(rac_test_jr3_filters jr3sim)
 
-    rac_add_gtest(rac_test_jr3_filters SOURCES test_filter_chain.cpp LIBS rac_io_jr3 LABELS unit)
-        add_dependencies(rac_test_jr3_filters jr3sim)
+rac_add_gtest(rac_test_jr3_reader
+  SOURCES test_reader_torn.cpp
+  LIBS rac_io_jr3 LABELS "unit;concurrency")
 
-            rac_add_gtest(rac_test_jr3_reader SOURCES test_reader_torn.cpp LIBS rac_io_jr3 LABELS
-                          "unit;concurrency")
+# The sampler's sources are compiled in directly, so these tests need no other layer.
+set(rac_jr3_sampler_sources
+  ${PROJECT_SOURCE_DIR}/rt/cell/sampler/sampler_config.cpp
+  ${PROJECT_SOURCE_DIR}/rt/cell/sampler/sampler.cpp
+  ${PROJECT_SOURCE_DIR}/rt/cell/sampler/steady_state_capture.cpp)
+
+rac_add_gtest(rac_test_jr3_processes
+  SOURCES test_jr3sim_processes.cpp ${rac_jr3_sampler_sources}
+  LIBS rac_io_jr3 LABELS "integration;fault")
+add_dependencies(rac_test_jr3_processes jr3sim)
