@@ -141,6 +141,7 @@ void ContactModel::reset(const Pose6& commanded) noexcept {
   for (auto& a : rim_anchors_) a.active = false;
   samples_.clear();
   moved_ = false;
+  pushed_in_ = false;
   classify();
 }
 
@@ -272,10 +273,19 @@ void ContactModel::evaluate(const Vec3& p, const Mat3& r, Evaluation& out, bool 
       side = anchor.side;
     } else {
       const Vec3 q0 = r_start_.transpose() * (e - p_start_);
-      if (q0.z() < 0.0)
+      if (q0.z() < 0.0) {
         side = false;
-      else if (peg_.distance(q0.head<2>()).distance_mm >= 0.0)
+      } else if (peg_.distance(q0.head<2>()).distance_mm >= 0.0) {
         side = true;
+      }
+    }
+    // A convex edge pushes only within its normal cone. The chamfered wall's top edge lies
+    // between the 45° chamfer and the vertical wall, so it can push the peg's side but never
+    // straight up on its bottom face (the chamfer's own contact with the peg's corner does
+    // that); the face-wall rim of a chamferless hole and the chamfer's top edge can do both.
+    if (!side && rim_is_wall_top_[j] && parts_.chamfered()) {
+      if (out.commit) anchor.active = false;
+      continue;
     }
     const Vec3 normal =
         side ? Vec3(r * Vec3(-sd.outward.x(), -sd.outward.y(), 0.0)) : Vec3(r * Vec3::UnitZ());
@@ -382,6 +392,7 @@ const ContactResult& ContactModel::move_to(const Pose6& target) noexcept {
         p_ = target.position();
         r_ = rotation_of(target);
         moved_ = true;
+        pushed_in_ = target.z_mm < from.z_mm;
         break;
       }
       from = lerp(from, target, static_cast<double>(k - 1) / n);
@@ -396,6 +407,7 @@ const ContactResult& ContactModel::move_to(const Pose6& target) noexcept {
       const Pose6 c = lerp(from, target, static_cast<double>(k) / n);
       converged = solve_substep(a, c, 0) && converged;
       moved_ = true;
+      pushed_in_ = c.z_mm < a.z_mm;
       if (samples_.empty() && k < n) break;  // left contact: look ahead coarsely again
     }
     if (k >= n) break;
@@ -420,8 +432,8 @@ const ContactResult& ContactModel::probe_static(const Pose6& commanded) noexcept
 
 // Classification order: nothing touching (free / inserted); the hole's bottom; side contacts
 // (wall or rim on the peg's side): opposed ones are two-point, then jammed / wedged when
-// friction held the peg during the last commanded motion; chamfer; a hole edge under the
-// peg's bottom face (rim); else the top face.
+// friction held the peg while the last substep pushed it in (commanded z went down); chamfer; a
+// hole edge under the peg's bottom face (rim); else the top face.
 void ContactModel::classify() noexcept {
   ContactResult& res = result_;
   Vec3 force = Vec3::Zero();
@@ -472,7 +484,7 @@ void ContactModel::classify() noexcept {
     res.state = ContactState::kBottom;
   } else if (opposed) {
     res.rim_contact_height_mm = rim_height;
-    if (!stuck || !moved_) {
+    if (!stuck || !pushed_in_) {
       res.state = ContactState::kTwoPoint;
     } else {
       const bool wedge = rim_height < mu_ * parts_.peg_size_mm;

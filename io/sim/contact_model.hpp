@@ -27,9 +27,9 @@
 //
 // States (see ContactState): the side contacts (peg bottom edge on the wall, hole rim on the
 // peg side) decide one-point versus two-point (two side contacts with opposed normals);
-// two-point contact whose friction holds (some contact sticks although the commanded pose
-// moved) is jammed, or wedged when the rim contact is closer to the tip than mu*d (Whitney's
-// lambda = l/(2 r mu) < 1, where friction alone can hold the peg with internal forces).
+// two-point contact whose friction holds (some contact sticks although the last substep pushed
+// the commanded pose down) is jammed, or wedged when the rim contact is closer to the tip than mu*d
+// (Whitney's lambda = l/(2 r mu) < 1, where friction alone can hold the peg with internal forces).
 //
 // Thread rules: one thread uses a model. Construction and reset() allocate nothing after the
 // constructor; move_to() and probe_static() allocate nothing, take no lock, do no I/O: they
@@ -187,7 +187,8 @@ class ContactModel {
   Eigen::Matrix3d r_ = Eigen::Matrix3d::Identity();
   Eigen::Vector3d p_start_ = Eigen::Vector3d::Zero();  // actual pose at the substep's start
   Eigen::Matrix3d r_start_ = Eigen::Matrix3d::Identity();
-  bool moved_ = false;  // the last substep changed the commanded pose
+  bool moved_ = false;      // the last move changed the commanded pose
+  bool pushed_in_ = false;  // the last substep moved the commanded pose down (insertion)
   ContactResult result_;
 };
 

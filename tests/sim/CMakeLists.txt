@@ -1,0 +1,4 @@
+# Tests of the simulated cell (io/sim).
+rac_add_gtest(rac_test_sim
+  SOURCES test_contact_model.cpp
+  LIBS rac_sim LABELS unit)
