@@ -4,15 +4,25 @@ add_library(rac_cell STATIC
   campaign/campaign_plan.cpp
   campaign/campaign_plots.cpp
   campaign/campaign_report.cpp
+  campaign/campaign_runner.cpp
+  campaign/cellsim_process.cpp
   config/learning_profile_file.cpp
   config/rac_config.cpp
   config/toml_reader.cpp
+  controller/alter_motion_port.cpp
+  controller/cell_controller.cpp
+  controller/sampler_sensor_port.cpp
+  controller/sampler_thread.cpp
+  insertion/exploration.cpp
+  insertion/insertion_procedure.cpp
+  insertion/learning_guards.cpp
+  insertion/oscillation_detector.cpp
   faults/inject_spec.cpp
   safety/safety.cpp
 )
 target_include_directories(rac_cell PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(rac_cell PUBLIC rac_rt_core rac_io tomlplusplus::tomlplusplus
-                                      nlohmann_json::nlohmann_json PRIVATE rac_warnings)
+                                      nlohmann_json::nlohmann_json spdlog::spdlog PRIVATE rac_warnings)
 if(TARGET rac_nnc)
   target_link_libraries(rac_cell PUBLIC rac_nnc)
 endif()
@@ -20,7 +30,7 @@ target_compile_definitions(rac_cell PRIVATE RAC_SOURCE_CONFIG_DIR="${PROJECT_SOU
 add_subdirectory(sampler)  # the 8 kHz JR3 sampler loop
 add_subdirectory(alter)    # the 28 ms ALTER scheduler
 
-add_executable(rac app/rac_main.cpp)
+add_executable(rac app/rac_main.cpp app/campaign_command.cpp)
 target_link_libraries(rac PRIVATE rac_cell CLI11::CLI11 rac_warnings)
 
 add_executable(rac-latency tools/rac_latency.cpp)

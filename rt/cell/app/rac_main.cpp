@@ -1,14 +1,22 @@
 // rac: the Robotic Assembly Controller's command-line entry point.
+//
+//   rac doctor                                   the machine's real-time capabilities
+//   rac campaign FILE.toml --report out.json     a campaign on the simulated cell
+//   rac run                                      the daemon with its operator console
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "rt/cell/app/campaign_command.hpp"
 #include "rt/cell/doctor.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"rac - the Robotic Assembly Controller"};
   app.require_subcommand(1);
   auto* doctor = app.add_subcommand("doctor", "report the machine's real-time capabilities");
+  rac::cell::CampaignCommand campaign;
+  campaign.add_to(app);
   CLI11_PARSE(app, argc, argv);
   if (doctor->parsed()) return rac::cell::run_doctor(std::cout);
+  if (campaign.parsed()) return campaign.run();
   return 0;
 }

@@ -41,6 +41,7 @@ void read_exploration(TomlReader r, ExplorationConfig& e) {
   r.number("max_radius_mm", e.max_radius_mm, 0.5, 20);
   r.number("contact_force_lb", e.contact_force_lb, 0.2, 10);
   r.number("cue_lateral_lb", e.cue_lateral_lb, 0.05, 10);
+  r.number("cue_ratio", e.cue_ratio, 0.05, 5);
   r.reject_unknown_keys();
 }
 

@@ -37,7 +37,9 @@ struct ExplorationConfig {
   double step_mm = 0.4;           // arc length per step (one increment)
   double max_radius_mm = 8.0;     // give up beyond this
   double contact_force_lb = 3.0;  // hold fz near this while searching
-  double cue_lateral_lb = 1.0;    // a lateral force or moment above this is a cue: hand over
+  double cue_lateral_lb = 1.0;    // a lateral force above this (and above cue_ratio · fz) is a cue
+  double cue_ratio = 0.5;         // lateral/fz above this is a cue (sliding friction on the face
+                                  // alone gives about mu = 0.3)
 };
 
 struct CellProfile {

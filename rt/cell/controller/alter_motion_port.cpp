@@ -1,0 +1,62 @@
+#include "rt/cell/controller/alter_motion_port.hpp"
+
+namespace rac::cell {
+namespace {
+// How often the worker looks at the completion channel while it waits. On the simulated
+// clock this is also the worker's tick as a lock-step participant.
+constexpr rt::Nanos kPoll = rt::kNanosPerMilli;
+}  // namespace
+
+Pose to_pose(const val::Pose& p) {
+  Pose out;
+  out << p.x, p.y, p.z, p.rx, p.ry, p.rz;
+  return out;
+}
+
+AlterMotionPort::AlterMotionPort(rt::SpscChannel<MotionCommand>& commands,
+                                 rt::SpscChannel<MotionCompletion>& completions,
+                                 rt::Mailbox<LinkStatus>& status, Safety& safety,
+                                 rt::Clock& clock, rt::Nanos confirm_timeout)
+    : commands_(commands),
+      completions_(completions),
+      status_(status),
+      safety_(safety),
+      clock_(clock),
+      confirm_timeout_(confirm_timeout) {}
+
+std::optional<Pose> AlterMotionPort::move(const Pose& increment) {
+  if (!safety_.motion_allowed()) return std::nullopt;
+  // Completions of earlier moves that timed out are stale now: drop them.
+  while (completions_.try_pop()) {
+  }
+  const std::uint64_t seq = next_seq_++;
+  MotionCommand cmd{seq, val::Increment{increment[0], increment[1], increment[2], increment[3],
+                                        increment[4], increment[5]}};
+  if (!commands_.try_push(cmd)) return std::nullopt;  // never happens: one command at a time
+  const rt::Nanos give_up = clock_.now() + confirm_timeout_;
+  while (clock_.now() < give_up) {
+    while (auto c = completions_.try_pop()) {
+      if (c->command_seq != seq) continue;
+      if (c->clamped) ++clamped_;
+      if (c->outcome != CompletionOutcome::kApplied) return std::nullopt;
+      return to_pose(c->pose);
+    }
+    if (!safety_.motion_allowed() && commands_.size_approx() > 0) return std::nullopt;
+    if (!clock_.sleep_until(clock_.now() + kPoll)) return std::nullopt;
+  }
+  safety_.trip(SafetyCause::kLinkLost, clock_.now(), static_cast<double>(seq));
+  return std::nullopt;
+}
+
+Pose AlterMotionPort::pose() { return to_pose(status_.read().pose); }
+
+bool AlterMotionPort::wait_for_link(rt::Nanos timeout) {
+  const rt::Nanos give_up = clock_.now() + timeout;
+  while (clock_.now() < give_up) {
+    if (status_.read().state == LinkState::kActive) return true;
+    if (!clock_.sleep_until(clock_.now() + kPoll)) return false;
+  }
+  return false;
+}
+
+}  // namespace rac::cell

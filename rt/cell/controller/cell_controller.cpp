@@ -1,0 +1,365 @@
+#include "rt/cell/controller/cell_controller.hpp"
+
+#include <spdlog/sinks/basic_file_sink.h>
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "nnc/kb_file.hpp"
+#include "rt/cell/insertion/insertion_procedure.hpp"
+#include "rt/core/realtime_thread.hpp"
+#include "rt/core/sim_clock.hpp"
+
+namespace rac::cell {
+namespace {
+
+SamplerConfig sampler_config(const SensorConfig& s) {
+  SamplerConfig c;
+  c.filter = s.filter;
+  c.stale_cycles = s.stale_cycles;
+  c.force_limit_lb = s.force_limit_lb;
+  c.moment_limit_lbin = s.moment_limit_lbin;
+  c.validate();
+  return c;
+}
+
+CaptureConfig capture_config(const SensorConfig& s) {
+  CaptureConfig c;
+  c.settle = rt::from_seconds(s.settle_s);
+  c.window = static_cast<std::size_t>(std::max(2.0, std::round(s.window_s * s.rate_hz)));
+  c.adaptive = s.adaptive_settle;
+  c.steady_spread = s.steady_spread_lb;
+  c.validate();
+  return c;
+}
+
+AlterSchedulerConfig alter_config(const AlterConfig& a, int baud) {
+  AlterSchedulerConfig c;
+  c.timing.period = rt::from_millis(a.period_ms);
+  c.timing.baud = baud;
+  c.near_miss_fraction = a.near_miss_fraction;
+  c.max_linear_step = a.max_linear_mm;
+  c.max_angle_step = a.max_angular_deg;
+  return c;
+}
+
+std::string event_text(const LinkEvent& e) {
+  static constexpr const char* kNames[] = {"alter_started", "abort",     "noalter",  "silence",
+                                           "line_broken",   "near_miss", "late",     "deadline_fault",
+                                           "repeated",      "clamped",   "bad_message"};
+  const auto k = static_cast<std::size_t>(e.kind);
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "t=%.3f link %s request=%llu code=%u value_us=%.1f",
+                rt::to_seconds(e.time), k < std::size(kNames) ? kNames[k] : "?",
+                static_cast<unsigned long long>(e.request_seq), e.code, rt::to_micros(e.value));
+  return buf;
+}
+
+}  // namespace
+
+CellController::CellController(const RacConfig& config, CellProfile profile,
+                               const nnc::KnowledgeBase& kb, CellLinks links,
+                               std::filesystem::path out_dir)
+    : config_(config),
+      profile_(std::move(profile)),
+      links_(std::move(links)),
+      out_dir_(std::move(out_dir)),
+      clock_(*links_.clock),
+      sampler_(links_.jr3, sampler_config(config.sensor)),
+      capture_(sampler_, clock_, capture_config(config.sensor)) {
+  std::filesystem::create_directories(out_dir_);
+  alter_ = std::make_unique<AlterScheduler>(alter_config(config.alter, config.alter.baud),
+                                            links_.alter, clock_, commands_, completions_,
+                                            link_status_, &link_events_);
+  sampler_thread_ = std::make_unique<SamplerThread>(sampler_, clock_, safety_, alter_.get(),
+                                                    config.sensor.rate_hz);
+  supervisor_ = std::make_unique<val::SupervisorTerminal>(
+      std::move(links_.supervisor), rt::from_seconds(config.supervisor.timeout_s));
+  nnc::FtScaling scaling = kb.scaling();
+  nnc_ = std::make_unique<nnc::NncController>(profile_.learning, scaling, kb);
+  sensor_port_ = std::make_unique<SamplerSensorPort>(sampler_, *sampler_thread_, capture_, safety_, clock_);
+  motion_port_ = std::make_unique<AlterMotionPort>(
+      commands_, completions_, link_status_, safety_, clock_,
+      10 * rt::from_millis(config.alter.period_ms));
+}
+
+CellController::~CellController() { stop(); }
+
+const RtStatus& CellController::start() {
+  if (config_.threads.lock_memory) rt_.mlockall = rt::lock_memory().ok;
+  const bool sim = links_.simulated && clock_.kind() == rt::ClockKind::kSim;
+  // On the simulated clock nothing is hard real-time: normal scheduling keeps a lock-step
+  // campaign from starving the simulator on a two-core machine.
+  const int sampler_prio = sim ? 0 : config_.threads.sampler_priority;
+  const int alter_prio = sim ? 0 : config_.threads.alter_priority;
+  rt_.alter = alter_->start({"rac-alter", config_.threads.alter_cpu, alter_prio, 64 * 1024});
+  rt_.sampler = sampler_thread_->start(
+      {"rac-sampler", config_.threads.sampler_cpu, sampler_prio, 64 * 1024});
+  drain_stop_.store(false);
+  drain_ = std::thread([this] { drain_loop(); });
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "started: sampler %s; alter %s; host budget %.3f ms",
+                rt_.sampler.to_text().c_str(), rt_.alter.to_text().c_str(),
+                rt::to_millis(alter_->host_budget()));
+  log_event(buf);
+  return rt_;
+}
+
+void CellController::stop() {
+  if (sampler_thread_) sampler_thread_->stop();
+  if (alter_) alter_->stop();
+  drain_stop_.store(true);
+  if (drain_.joinable()) drain_.join();
+}
+
+void CellController::set_event_sink(std::function<void(const std::string&)> sink) {
+  std::lock_guard lock(events_mutex_);
+  event_sink_ = std::move(sink);
+}
+
+void CellController::log_event(const std::string& line) {
+  std::function<void(const std::string&)> sink;
+  {
+    std::lock_guard lock(events_mutex_);
+    events_.push_back(line);
+    sink = event_sink_;
+  }
+  spdlog::info("{}", line);
+  if (sink) sink(line);
+}
+
+std::vector<std::string> CellController::faults() const {
+  std::lock_guard lock(events_mutex_);
+  return events_;
+}
+
+void CellController::drain_loop() {
+  std::array<std::uint64_t, kSafetyCauseCount> seen{};
+  while (!drain_stop_.load(std::memory_order_acquire)) {
+    while (sampler_.telemetry().try_pop()) ++telemetry_samples_;
+    while (auto e = link_events_.try_pop()) {
+      if (e->kind != LinkEventKind::kClamped) log_event(event_text(*e));
+    }
+    const auto snap = safety_.snapshot();
+    for (std::size_t i = 0; i < snap.size(); ++i) {
+      if (snap[i].count == seen[i]) continue;
+      seen[i] = snap[i].count;
+      if (!snap[i].active) continue;
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "t=%.3f safety %s value=%.3f: safe state (zero increments, NNC paused)",
+                    rt::to_seconds(snap[i].first_time), std::string(to_string(snap[i].cause)).c_str(),
+                    snap[i].value);
+      log_event(buf);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));  // not RT: plain sleep
+  }
+}
+
+val::SupervisorReply CellController::supervisor(const std::string& command) {
+  return supervisor_->execute(command);
+}
+
+bool CellController::start_alter_session(const InsertionPlan& plan) {
+  if (links_.simulated) {
+    if (plan.parts != current_parts_) {
+      const auto r = supervisor("PARTS " + plan.parts);
+      if (!r.ok) throw CampaignError("cellsim refused PARTS " + plan.parts + ": " + r.error);
+      current_parts_ = plan.parts;
+    }
+    char place[96];
+    std::snprintf(place, sizeof place, "PLACE %.4f %.4f %.4f", plan.offset[0], plan.offset[1], plan.offset[2]);
+    const auto r = supervisor(place);
+    if (!r.ok) throw CampaignError(std::string("cellsim refused ") + place + ": " + r.error);
+  }
+  const auto r = supervisor("EXECUTE ALTER");
+  if (!r.ok) {
+    log_event("EXECUTE ALTER failed: " + r.error);
+    return false;
+  }
+  return motion_port_->wait_for_link(2 * rt::kNanosPerSecond);
+}
+
+void CellController::end_alter_session() {
+  const auto r = supervisor("NOALTER");
+  if (!r.ok) (void)supervisor("ABORT");
+}
+
+bool CellController::save_ekb(const nnc::KnowledgeBase& kb) {
+  try {
+    nnc::save_knowledge_base(kb, out_dir_ / config_.nnc.ekb_file,
+                             "EKB saved by rac after an accepted pattern (profile " + profile_.name + ")");
+    return true;
+  } catch (const std::exception& e) {
+    log_event(std::string("knowledge base not saved: ") + e.what());
+    return false;
+  }
+}
+
+void CellController::before_step(int insertion, int step) {
+  for (auto it = step_faults_.begin(); it != step_faults_.end();) {
+    const bool now = it->insertion == static_cast<std::uint64_t>(insertion) &&
+                     (!it->step || it->step == static_cast<std::uint64_t>(step));
+    if (!now) {
+      ++it;
+      continue;
+    }
+    log_event("inject " + it->text);
+    if (it->kind == FaultKind::kNncStall) {
+      clock_.sleep_until(clock_.now() + rt::from_millis(*it->millis));
+    }
+    it = step_faults_.erase(it);
+  }
+}
+
+InsertionReport CellController::insert(const InsertionPlan& plan, int index) {
+  InsertionReport failed;
+  failed.index = index;
+  failed.parts = plan.parts;
+  failed.offset = plan.offset;
+  failed.learning = plan.learning;
+  failed.envelope = plan.envelope;
+  if (!safety_.motion_allowed()) {
+    failed.result = result_for(safety_);
+    failed.comment = "safe state before the insertion: " + safety_.describe_active();
+    return failed;
+  }
+  if (!start_alter_session(plan)) {
+    failed.result = "alter_abort";
+    failed.comment = "the ALTER session did not start";
+    return failed;
+  }
+  ProcedureContext ctx{config_.insertion,
+                       config_.sensor,
+                       profile_,
+                       *nnc_,
+                       *sensor_port_,
+                       *motion_port_,
+                       safety_,
+                       clock_,
+                       nullptr,
+                       [this](int i, int s) { before_step(i, s); },
+                       [this](const nnc::KnowledgeBase& kb) { return save_ekb(kb); },
+                       &biased_before_,
+                       &predict_time_,
+                       &retrain_time_};
+  InsertionReport report;
+  {
+    // On the simulated clock the worker is a lock-step participant while it inserts.
+    std::optional<rt::SimClock::Registration> reg;
+    if (auto* sim = dynamic_cast<rt::SimClock*>(&clock_)) reg.emplace(sim->register_thread());
+    report = run_insertion(ctx, plan, index);
+  }
+  end_alter_session();
+  return report;
+}
+
+Safety::ResetResult CellController::reset() {
+  const auto& link = motion_port_->status();
+  const bool link_ok = link.state != LinkState::kLineBroken;
+  alter_->clear_fault();
+  sampler_.request_clear_latches();
+  // Give the sampler a few cycles to clear its latches and re-evaluate.
+  clock_.sleep_until(clock_.now() + 10 * rt::kNanosPerMilli);
+  const auto latest = sampler_.latest().read();  // this thread is the mailbox's reader
+  return safety_.reset([&](SafetyCause c) {
+    switch (c) {
+      case SafetyCause::kForceLimit: return !latest.has(sample_flag::kOverForceNow);
+      case SafetyCause::kSensorFault:
+        return !latest.has(sample_flag::kStale) && !latest.has(sample_flag::kDspError) &&
+               !latest.has(sample_flag::kSaturated);
+      case SafetyCause::kAlterAbort:
+      case SafetyCause::kAlterNearMisses: return !alter_->fault();
+      case SafetyCause::kLinkLost: return link_ok;
+      default: return true;  // operator stop/e-stop and KB errors: the operator's reset clears them
+    }
+  });
+}
+
+void CellController::inject(const InjectSpec& spec) {
+  switch (spec.kind) {
+    case FaultKind::kAlterStall: {
+      const auto now = alter_->cycles_answered();
+      if (*spec.cycle <= now) throw InjectSpecError(spec.text + ": cycle " + std::to_string(*spec.cycle) + " has passed");
+      alter_->stall_replies(rt::from_millis(*spec.millis), *spec.cycle, 1);
+      break;
+    }
+    case FaultKind::kNncStall:
+    case FaultKind::kLineBreak:
+    case FaultKind::kValSilent:
+    case FaultKind::kSensorFreeze:
+    case FaultKind::kSaturate:
+    case FaultKind::kDrift:
+      step_faults_.push_back(spec);
+      break;
+    default:
+      if (!links_.simulated) throw InjectSpecError(spec.text + ": needs the simulated cell");
+      step_faults_.push_back(spec);
+      break;
+  }
+  log_event("planned " + spec.text);
+}
+
+void CellController::load_knowledge_base(const std::filesystem::path& file) {
+  const nnc::KnowledgeBase kb = nnc::load_knowledge_base(file, profile_.learning.kb_capacity);
+  nnc_ = std::make_unique<nnc::NncController>(profile_.learning, kb.scaling(), kb);
+  log_event("knowledge base loaded: " + file.string() + " (" + std::to_string(kb.size()) + " pairs)");
+}
+
+void CellController::save_knowledge_base(const std::filesystem::path& file) const {
+  nnc::save_knowledge_base(nnc_->knowledge_base(), file, "saved by rac (profile " + profile_.name + ")");
+}
+
+void CellController::teach(nnc::Motion motion) {
+  const auto reading = sensor_port_->read_steady();
+  if (!reading) throw std::runtime_error("no steady reading to teach (sensor fault or safe state)");
+  nnc::KnowledgeBase kb = nnc_->knowledge_base();
+  if (kb.learnt_size() > 0) throw std::runtime_error("teach adds primitive pairs: drop the learnt ones first (learn start)");
+  kb.add_primitive(kb.scaling().scale(reading->wrench).values, motion);
+  nnc_ = std::make_unique<nnc::NncController>(profile_.learning, kb.scaling(), kb);
+  log_event("taught " + std::string(nnc::to_string(motion)));
+}
+
+void CellController::fill_figures(CampaignReport& report) {
+  report.clock = std::string(rt::to_string(clock_.kind()));
+  report.profile = profile_.name;
+  auto& a = report.alter;
+  const auto& status = motion_port_->status();
+  a.cycles = alter_->cycles_answered();
+  a.repeated = alter_->repeated();
+  a.aborts = alter_->aborted();
+  a.near_misses = alter_->monitor().near_misses();
+  a.late = alter_->monitor().missed();
+  a.host_budget_us = rt::to_micros(alter_->host_budget());
+  a.turnaround = alter_->monitor().used().summary();
+  (void)status;
+  if (const auto* loop = sampler_thread_->loop()) {
+    report.sampler.rate_hz = config_.sensor.rate_hz;
+    report.sampler.samples = loop->cycles();
+    report.sampler.overruns = loop->overruns();
+    report.sampler.wakeup = loop->wakeup_latency().summary();
+  }
+  report.predict = predict_time_.summary();
+  report.retrain = retrain_time_.summary();
+  report.rt.sched_fifo = rt_.sched_fifo();
+  report.rt.mlockall = rt_.mlockall;
+  report.faults = faults();
+}
+
+std::string CellController::status_line() {
+  char buf[400];
+  const auto& s = nnc_->stats();
+  std::snprintf(buf, sizeof buf,
+                "clock=%s safety=%s kb=%zu learnt=%zu state=%s alter_cycles=%llu repeated=%llu "
+                "aborts=%llu sched_fifo=%s mlockall=%s insertion=%u",
+                std::string(rt::to_string(clock_.kind())).c_str(), safety_.describe_active().c_str(),
+                nnc_->knowledge_base().size(), nnc_->knowledge_base().learnt_size(),
+                std::string(nnc::to_string(nnc_->state())).c_str(),
+                static_cast<unsigned long long>(alter_->cycles_answered()),
+                static_cast<unsigned long long>(alter_->repeated()),
+                static_cast<unsigned long long>(alter_->aborted()), rt_.sched_fifo() ? "yes" : "no",
+                rt_.mlockall ? "yes" : "no", s.insertion);
+  return buf;
+}
+
+}  // namespace rac::cell

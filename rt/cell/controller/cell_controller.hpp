@@ -1,0 +1,156 @@
+#pragma once
+// The controller: the three loops of ARCHITECTURE.md wired through rt/core's channels.
+//
+//   [sampler thread]  8 kHz, SamplerThread over Sampler (JR3 data area)
+//        │ telemetry ring → drain thread      capture feed → SteadyStateCapture (worker)
+//   [NNC worker]      the caller's thread: run_insertion() with SamplerSensorPort and
+//        │            AlterMotionPort around the NncController
+//        │ SpscChannel<MotionCommand> ▼        ▲ SpscChannel<MotionCompletion>
+//   [ALTER thread]    AlterScheduler on the ALTER line (isolated core, highest priority)
+//
+// Beside them: the drain thread (not real-time) empties the telemetry ring and the link
+// events, logs them (spdlog), turns new safety trips into fault-log lines and operator events.
+//
+// The controller runs on whatever CellLinks it is given: a simulated cell (cellsim's shared
+// memory, ptys and lock-step clock) or the hardware (the JR3 PCI card, real ttys, the real
+// clock). The code is the same; only the links differ.
+//
+// Threads: construct, start(), stop(), insert() and reset() from one control thread (the
+// campaign runner or the console's job runner). status()/faults() from any thread.
+#include <atomic>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "io/jr3/data_area.hpp"
+#include "io/val/serial_line.hpp"
+#include "io/val/supervisor_terminal.hpp"
+#include "nnc/controller.hpp"
+#include "nnc/knowledge_base.hpp"
+#include "rt/cell/alter/alter_scheduler.hpp"
+#include "rt/cell/campaign/campaign_plan.hpp"
+#include "rt/cell/campaign/campaign_report.hpp"
+#include "rt/cell/config/learning_profile_file.hpp"
+#include "rt/cell/config/rac_config.hpp"
+#include "rt/cell/controller/alter_motion_port.hpp"
+#include "rt/cell/controller/sampler_sensor_port.hpp"
+#include "rt/cell/controller/sampler_thread.hpp"
+#include "rt/cell/faults/inject_spec.hpp"
+#include "rt/cell/safety/safety.hpp"
+#include "rt/cell/sampler/sampler.hpp"
+#include "rt/cell/sampler/steady_state_capture.hpp"
+
+namespace rac::cell {
+
+/// What the controller runs on.
+struct CellLinks {
+  rt::Clock* clock = nullptr;  // not owned; outlives the controller
+  jr3::DataArea jr3;
+  val::SerialLine alter;
+  val::SerialLine supervisor;
+  bool simulated = false;      // the supervisor line understands PARTS/PLACE/HOME
+};
+
+/// The RT set-up every thread got (for status and reports).
+struct RtStatus {
+  bool mlockall = false;
+  rt::SetupReport sampler;
+  rt::SetupReport alter;
+  [[nodiscard]] bool sched_fifo() const { return sampler.realtime() && alter.realtime(); }
+};
+
+class CellController {
+ public:
+  /// Builds every part (allocates the rings, the network, the knowledge base).
+  /// @throw ConfigError / SamplerConfigError / nnc::ParameterError on bad parameters.
+  CellController(const RacConfig& config, CellProfile profile, const nnc::KnowledgeBase& kb,
+                 CellLinks links, std::filesystem::path out_dir);
+  CellController(const CellController&) = delete;
+  CellController& operator=(const CellController&) = delete;
+  ~CellController();
+
+  /// Starts the sampler, the ALTER scheduler and the drain (RT set-up reported, never fatal).
+  const RtStatus& start();
+  void stop();
+
+  /// One insertion, as the operator would run it: the scenario (simulation: parts and
+  /// start offset), an ALTER session, the insertion procedure, the end of the session.
+  InsertionReport insert(const InsertionPlan& plan, int index);
+
+  /// The operator's reset: clears each safety cause whose condition is gone.
+  Safety::ResetResult reset();
+  /// Runs a supervisor (VAL monitor) command and returns its reply.
+  val::SupervisorReply supervisor(const std::string& command);
+
+  /// Schedules a fault (grammar in inject_spec.hpp). Host-side kinds act here; VAL- and
+  /// sensor-side kinds go to the simulator's FAULT command (simulation only).
+  /// @throw InjectSpecError when the kind cannot be injected on these links.
+  void inject(const InjectSpec& spec);
+
+  /// Loads a knowledge base file as the new PKB/EKB (the old one stays on error).
+  void load_knowledge_base(const std::filesystem::path& file);
+  void save_knowledge_base(const std::filesystem::path& file) const;
+  /// Records the present steady pattern with `motion` as a primitive pair (teaching).
+  void teach(nnc::Motion motion);
+
+  /// Fills the report's loop, link and RT figures.
+  void fill_figures(CampaignReport& report);
+  /// One line for `status`: key=value pairs.
+  [[nodiscard]] std::string status_line();
+  /// The event log (safety trips and link events), oldest first.
+  [[nodiscard]] std::vector<std::string> faults() const;
+  /// Called (on the drain thread) for every new event line: the console's EVENT broadcast.
+  void set_event_sink(std::function<void(const std::string&)> sink);
+
+  Safety& safety() noexcept { return safety_; }
+  nnc::NncController& nnc() noexcept { return *nnc_; }
+  const CellProfile& profile() const noexcept { return profile_; }
+  const RtStatus& rt_status() const noexcept { return rt_; }
+  AlterScheduler& alter() noexcept { return *alter_; }
+
+ private:
+  void drain_loop();
+  void log_event(const std::string& line);
+  bool start_alter_session(const InsertionPlan& plan);
+  void end_alter_session();
+  void before_step(int insertion, int step);
+  bool save_ekb(const nnc::KnowledgeBase& kb);
+
+  RacConfig config_;
+  CellProfile profile_;
+  CellLinks links_;
+  std::filesystem::path out_dir_;
+  rt::Clock& clock_;
+  Safety safety_;
+  Sampler sampler_;
+  SteadyStateCapture capture_;
+  rt::SpscChannel<MotionCommand> commands_{64};
+  rt::SpscChannel<MotionCompletion> completions_{64};
+  rt::Mailbox<LinkStatus> link_status_;
+  rt::SpscChannel<LinkEvent> link_events_{4096};
+  std::unique_ptr<AlterScheduler> alter_;
+  std::unique_ptr<SamplerThread> sampler_thread_;
+  std::unique_ptr<val::SupervisorTerminal> supervisor_;
+  std::unique_ptr<nnc::NncController> nnc_;
+  std::unique_ptr<SamplerSensorPort> sensor_port_;
+  std::unique_ptr<AlterMotionPort> motion_port_;
+  RtStatus rt_;
+  rt::LatencyHistogram predict_time_;  // worker thread writes, reports read after
+  rt::LatencyHistogram retrain_time_;
+  bool biased_before_ = false;
+  std::string current_parts_;
+  std::vector<InjectSpec> step_faults_;  // insertion/step-triggered faults, not yet fired
+
+  std::thread drain_;
+  std::atomic<bool> drain_stop_{false};
+  mutable std::mutex events_mutex_;  // the drain thread and readers (never an RT thread)
+  std::vector<std::string> events_;
+  std::function<void(const std::string&)> event_sink_;
+  std::uint64_t telemetry_samples_ = 0;  // drain thread
+};
+
+}  // namespace rac::cell

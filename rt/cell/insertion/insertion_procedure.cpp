@@ -1,0 +1,232 @@
+#include "rt/cell/insertion/insertion_procedure.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "nnc/learning_state.hpp"
+#include "rt/cell/insertion/learning_guards.hpp"
+#include "rt/cell/insertion/oscillation_detector.hpp"
+
+namespace rac::cell {
+namespace {
+
+std::array<double, 6> to_array(const Eigen::Matrix<double, 6, 1>& v) {
+  return {v[0], v[1], v[2], v[3], v[4], v[5]};
+}
+
+nnc::LearningState parse_state(const std::string& s) {
+  if (s == "OFF") return nnc::LearningState::kOff;
+  if (s == "START") return nnc::LearningState::kStart;
+  if (s == "STOP") return nnc::LearningState::kStop;
+  return nnc::LearningState::kOn;
+}
+
+// Depth of the tip below the hole's top face [mm], from VAL's pose: the insertion starts
+// start_height_mm above the face, so the depth is the descent so far minus that height.
+double depth_of(const Pose& start, const Pose& now, double start_height_mm) {
+  return (start[2] - now[2]) - start_height_mm;
+}
+
+// Everything the loop below keeps between steps.
+struct Run {
+  InsertionReport report;
+  Pose start = Pose::Zero();
+  Pose pose = Pose::Zero();
+  SteadyReading before;
+  double force_sum = 0;
+  int readings = 0;
+  std::uint64_t processing_start_ns = 0;
+
+  void note_force(const SteadyReading& r) {
+    const double f = r.wrench.norm();
+    report.max_force_lb = std::max({report.max_force_lb, f, r.peak_during_move_lb});
+    force_sum += f;
+    ++readings;
+  }
+};
+
+// Chooses the step's motion: exploration first (when on), then the free-space rule (when on),
+// then the network. `source` says which one decided, for the trace.
+std::optional<nnc::Motion> choose_motion(ProcedureContext& ctx, Explorer& explorer,
+                                         const SteadyReading& before, bool free_space,
+                                         std::string& source) {
+  if (auto m = explorer.next(before.wrench, free_space)) {
+    source = "explore";
+    return m;
+  }
+  if (free_space && ctx.profile.guards.free_space_rule) {
+    source = "rule";
+    return nnc::kInsertionMotion;
+  }
+  const auto prediction = ctx.nnc.predict(before.wrench);
+  if (ctx.predict_time != nullptr) ctx.predict_time->record(ctx.nnc.stats().predict.last_ns);
+  source = "nnc";
+  if (prediction.motion) return prediction.motion;
+  if (free_space) {
+    source = "default";  // nothing predicted in free space: keep descending
+    return nnc::kInsertionMotion;
+  }
+  return std::nullopt;
+}
+
+bool finish(Run& run, const std::string& result, const std::string& why = "") {
+  run.report.result = result;
+  if (!why.empty()) {
+    if (!run.report.comment.empty()) run.report.comment += "; ";
+    run.report.comment += why;
+  }
+  return true;
+}
+
+}  // namespace
+
+std::string result_for(const Safety& safety) {
+  if (safety.active(SafetyCause::kForceLimit)) return "force_limit";
+  if (safety.active(SafetyCause::kSensorFault)) return "sensor_fault";
+  if (safety.active(SafetyCause::kAlterAbort) || safety.active(SafetyCause::kAlterNearMisses) ||
+      safety.active(SafetyCause::kLinkLost)) {
+    return "alter_abort";
+  }
+  return "stopped";
+}
+
+InsertionReport run_insertion(ProcedureContext& ctx, const InsertionPlan& plan, int index) {
+  Run run;
+  InsertionReport& rep = run.report;
+  rep.index = index;
+  rep.parts = plan.parts;
+  rep.offset = plan.offset;
+  rep.learning = plan.learning;
+  rep.envelope = plan.envelope;
+  const rt::Nanos t_start = ctx.clock.now();
+  ctx.nnc.begin_insertion(static_cast<std::uint32_t>(index), parse_state(plan.learning));
+  const rt::Nanos processing_before = ctx.nnc.stats().processing_ns;
+
+  auto bias = ctx.sensor_port.bias();
+  if (!bias) {
+    finish(run, result_for(ctx.safety) == "stopped" ? "sensor_fault" : result_for(ctx.safety),
+           "bias in free space failed");
+    return rep;
+  }
+  if (ctx.biased_before != nullptr) {
+    const double moved = bias->head<3>().cwiseAbs().maxCoeff();
+    if (*ctx.biased_before && moved > ctx.sensor.bias_drift_warn_lb) {
+      char buf[96];
+      std::snprintf(buf, sizeof buf, "bias moved %.2f lb since the last insertion", moved);
+      rep.comment = buf;
+    }
+    *ctx.biased_before = true;
+  }
+  run.start = run.pose = ctx.motion_port.pose();
+  auto first = ctx.sensor_port.read_steady();
+  if (!first) {
+    finish(run, result_for(ctx.safety));
+    return rep;
+  }
+  run.before = *first;
+  run.note_force(run.before);
+
+  Explorer explorer(ctx.profile.exploration, ctx.profile.increments);
+  OscillationDetector oscillation(static_cast<std::size_t>(ctx.insertion.oscillation_steps));
+  bool done = false;
+  for (int step = 1; !done; ++step) {
+    if (ctx.before_step) ctx.before_step(index, step);
+    rep.depth_mm = depth_of(run.start, run.pose, ctx.insertion.start_height_mm);
+    if (rep.depth_mm >= ctx.insertion.end_depth_mm) {
+      done = finish(run, "ok");
+      break;
+    }
+    if (!ctx.safety.motion_allowed()) {
+      done = finish(run, result_for(ctx.safety), "safety: " + ctx.safety.describe_active());
+      break;
+    }
+    if (step > ctx.insertion.max_steps) {
+      done = finish(run, "timeout", "step limit reached");
+      break;
+    }
+    const bool free_space = run.before.wrench.norm() < ctx.insertion.free_space_lb;
+    std::string source;
+    const auto motion = choose_motion(ctx, explorer, run.before, free_space, source);
+    if (!motion) {
+      done = finish(run, "stopped", "the network gave no motion for a contact pattern");
+      break;
+    }
+    const auto pose = ctx.motion_port.move(nnc::increment_of(*motion, ctx.profile.increments));
+    if (!pose) {
+      done = finish(run, result_for(ctx.safety), "move failed: " + ctx.safety.describe_active());
+      break;
+    }
+    const Pose pose_before = run.pose;
+    run.pose = *pose;
+    ++rep.total_motions;
+    if (source == "explore") {
+      ++rep.exploration_motions;
+    } else if (*motion != nnc::kInsertionMotion) {
+      ++rep.alignment_motions;
+    }
+    const auto after = ctx.sensor_port.read_steady();
+    if (!after) {
+      done = finish(run, result_for(ctx.safety), "no steady reading after the move");
+      break;
+    }
+    run.note_force(*after);
+
+    StepTrace trace;
+    trace.step = step;
+    trace.time_s = rt::to_seconds(ctx.clock.now() - t_start);
+    trace.motion = std::string(nnc::to_string(*motion));
+    trace.before = to_array(run.before.wrench);
+    trace.after = to_array(after->wrench);
+    trace.pose = to_array(run.pose);
+    if (ctx.contact != nullptr) trace.contact_state = ctx.contact->contact_state();
+
+    const GuardVerdict verdict =
+        check_guards(ctx.profile.guards, ctx.insertion, run.before, *motion, *after, pose_before,
+                     run.pose, ctx.nnc.knowledge_base());
+    // A guard's veto (or an exploration step, which never teaches) turns the step into a
+    // recall: observe() then sees it as not creditable, which its rules never learn from.
+    const bool creditable = verdict.allows && source != "explore";
+    const auto outcome =
+        ctx.nnc.observe(run.before.wrench, *motion, after->wrench, free_space || !creditable);
+    trace.f_before = outcome.selection.f_before;
+    trace.f_after = outcome.selection.f_after;
+    trace.decision = source == "explore" ? "explore" : std::string(nnc::to_string(outcome.selection.decision));
+    trace.reason = verdict.allows || outcome.selection.decision != nnc::Decision::kRecall
+                       ? std::string(nnc::to_string(outcome.selection.reason))
+                       : verdict.reason;
+    if (outcome.learnt) {
+      if (ctx.retrain_time != nullptr) ctx.retrain_time->record(ctx.nnc.stats().retrain.last_ns);
+      rep.learnt_motions.push_back(trace.motion);
+      ++rep.new_patterns;
+      if (ctx.save_ekb && !ctx.save_ekb(ctx.nnc.knowledge_base())) {
+        ctx.safety.trip(SafetyCause::kKnowledgeBaseError, ctx.clock.now());
+      }
+    }
+    rep.steps.push_back(trace);
+    if (outcome.selection.decision == nnc::Decision::kErrorRecovery) {
+      // BRIEF: F >= F_limit: stop, alert, reposition.
+      ctx.safety.trip(SafetyCause::kForceLimit, ctx.clock.now(), outcome.selection.f_after);
+      done = finish(run, "force_limit", "F reached the limit: reposition");
+      break;
+    }
+    run.before = *after;
+    rep.depth_mm = depth_of(run.start, run.pose, ctx.insertion.start_height_mm);
+    if (oscillation.record(*motion, rep.depth_mm)) {
+      done = finish(run, "oscillation", "back and forth without progress");
+    }
+  }
+  rep.depth_mm = depth_of(run.start, run.pose, ctx.insertion.start_height_mm);
+  rep.mean_force_lb = run.readings > 0 ? run.force_sum / run.readings : 0;
+  rep.processing_time_s = rt::to_seconds(ctx.nnc.stats().processing_ns - processing_before);
+  rep.insertion_time_s = rt::to_seconds(ctx.clock.now() - t_start);
+  rep.kb_size = static_cast<int>(ctx.nnc.knowledge_base().size());
+  if (!rep.learnt_motions.empty()) {
+    std::string learnt = "learnt";
+    for (const auto& m : rep.learnt_motions) learnt += " " + m;
+    rep.comment = rep.comment.empty() ? learnt : rep.comment + "; " + learnt;
+  }
+  return rep;
+}
+
+}  // namespace rac::cell
