@@ -11,3 +11,8 @@ rac_add_gtest(rac_test_console_server
   SOURCES test_console_server.cpp test_console_slow_clients.cpp test_console_socket_file.cpp
           test_console_tcp.cpp
   LIBS rac_test_console_fixture LABELS integration)
+
+rac_add_gtest(rac_test_rac_console
+  SOURCES test_rac_console.cpp
+  LIBS rac_test_console_fixture LABELS integration)
+add_dependencies(rac_test_rac_console rac-console)

@@ -47,10 +47,11 @@ TEST(ConsoleSlowClients, AClientThatVanishesMidReplyIsForgotten) {
     auto gone = greeted(cell_server.socket);
     ASSERT_TRUE(gone.send_line("help"));
   }  // closed before reading the reply
-  ASSERT_TRUE(cell_server.log.wait_for("client 1 (unix"));
+  ASSERT_TRUE(cell_server.log.wait_for("client 1 (unix"));  // its close line
+  EXPECT_TRUE(cell_server.log.contains("disconnected") || cell_server.log.contains("failed"));
   auto next = greeted(cell_server.socket);
   EXPECT_EQ(ask(next, "status"), "OK state=idle");
-  ASSERT_TRUE(cell_server.log.wait_for("disconnected") || cell_server.log.wait_for("failed"));
+  EXPECT_EQ(cell_server.server->client_count(), 1u);
 }
 
 }  // namespace

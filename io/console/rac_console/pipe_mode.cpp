@@ -33,6 +33,11 @@ int run_pipe_mode(ClientConnection& connection, std::istream& input, std::ostrea
     }
   }
   bool all_ok = true;
+  bool waited_event_seen = false;
+  const auto is_waited_event = [&options](const std::string& line) {
+    return !options.wait_topic.empty() && classify_server_line(line) == ServerLineKind::kEvent &&
+           event_topic(line) == options.wait_topic;
+  };
   std::string command;
   while (std::getline(input, command)) {
     if (!expects_reply(command)) continue;
@@ -49,13 +54,16 @@ int run_pipe_mode(ClientConnection& connection, std::istream& input, std::ostrea
       }
       output << *line << '\n' << std::flush;
       const auto kind = classify_server_line(*line);
-      if (kind == ServerLineKind::kEvent) continue;
+      if (kind == ServerLineKind::kEvent) {
+        waited_event_seen = waited_event_seen || is_waited_event(*line);
+        continue;
+      }
       if (kind != ServerLineKind::kOk) all_ok = false;
       break;
     }
     if (is_quit(command)) return all_ok ? kAllOk : kSomeErr;
   }
-  if (!options.wait_topic.empty()) {
+  if (!options.wait_topic.empty() && !waited_event_seen) {
     for (;;) {
       const auto line = connection.read_line();
       if (!line) {
@@ -64,10 +72,7 @@ int run_pipe_mode(ClientConnection& connection, std::istream& input, std::ostrea
         return kConnectionLost;
       }
       output << *line << '\n' << std::flush;
-      if (classify_server_line(*line) == ServerLineKind::kEvent &&
-          event_topic(*line) == options.wait_topic) {
-        break;
-      }
+      if (is_waited_event(*line)) break;
     }
   }
   return all_ok ? kAllOk : kSomeErr;

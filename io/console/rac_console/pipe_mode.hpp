@@ -16,7 +16,8 @@ enum ExitStatus : int { kAllOk = 0, kSomeErr = 1, kUsageOrConnect = 2, kConnecti
 struct PipeOptions {
   /// Subscribe to this topic first (silently), and after the last command keep printing
   /// events until one with this topic arrives (for long-running commands: "campaign FILE",
-  /// then wait for its "campaign" event). Empty: don't.
+  /// then wait for its "campaign" event). An event of that topic that already came between
+  /// the replies counts. Empty: don't.
   std::string wait_topic;
 };
 

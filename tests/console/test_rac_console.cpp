@@ -1,0 +1,184 @@
+// The real rac-console executable in pipe mode against a real server.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "tests/console/console_fixture.hpp"
+
+extern char** environ;
+
+namespace rac::console::test {
+namespace {
+
+struct ConsoleRun {
+  int status = -1;  // exit status, or -1 when it did not exit normally
+  std::string out;
+  std::string err;
+};
+
+std::string read_all(int fd) {
+  std::string text;
+  std::array<char, 4096> chunk{};
+  ssize_t n = 0;
+  while ((n = ::read(fd, chunk.data(), chunk.size())) > 0) text.append(chunk.data(), static_cast<std::size_t>(n));
+  return text;
+}
+
+// ConsoleRun rac-console with `args`, feeding `input` on stdin (a pipe, so pipe mode).
+ConsoleRun run_console(const std::vector<std::string>& args, const std::string& input,
+                char** env = environ) {
+  std::array<int, 2> in{}, out{}, err{};
+  EXPECT_EQ(::pipe2(in.data(), O_CLOEXEC), 0);
+  EXPECT_EQ(::pipe2(out.data(), O_CLOEXEC), 0);
+  EXPECT_EQ(::pipe2(err.data(), O_CLOEXEC), 0);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, in[0], STDIN_FILENO);
+  posix_spawn_file_actions_adddup2(&actions, out[1], STDOUT_FILENO);
+  posix_spawn_file_actions_adddup2(&actions, err[1], STDERR_FILENO);
+  const std::string program = (rac::test::bin_dir() / "rac-console").string();
+  std::vector<char*> argv{const_cast<char*>(program.c_str())};
+  for (const auto& arg : args) argv.push_back(const_cast<char*>(arg.c_str()));
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  const int spawned = ::posix_spawn(&pid, program.c_str(), &actions, nullptr, argv.data(), env);
+  posix_spawn_file_actions_destroy(&actions);
+  ::close(in[0]);
+  ::close(out[1]);
+  ::close(err[1]);
+  ConsoleRun run;
+  if (spawned != 0) {
+    ADD_FAILURE() << "cannot start " << program;
+    return run;
+  }
+  // Inputs are small (well under the 64 KiB pipe buffer), so writing all first cannot deadlock.
+  EXPECT_EQ(::write(in[1], input.data(), input.size()), static_cast<ssize_t>(input.size()));
+  ::close(in[1]);
+  run.out = read_all(out[0]);
+  run.err = read_all(err[0]);
+  ::close(out[0]);
+  ::close(err[0]);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  if (WIFEXITED(status)) run.status = WEXITSTATUS(status);
+  return run;
+}
+
+class RacConsoleTest : public ::testing::Test {
+ protected:
+  ServerUnderTest cell_server;
+  std::vector<std::string> socket_args{"--socket", cell_server.socket.string()};
+
+  ConsoleRun pipe(const std::string& input, std::vector<std::string> extra = {}) {
+    std::vector<std::string> args = socket_args;
+    args.insert(args.end(), extra.begin(), extra.end());
+    return run_console(args, input);
+  }
+};
+
+TEST_F(RacConsoleTest, PrintsTheReplyAndExitsZeroWhenAllAreOk) {
+  const ConsoleRun run = pipe("status\n");
+  EXPECT_EQ(run.status, 0) << run.err;
+  EXPECT_EQ(run.out, "OK state=idle\n");
+}
+
+TEST_F(RacConsoleTest, ExitsOneWhenAnyReplyIsErr) {
+  const ConsoleRun run = pipe("status\nnope\nplace 1 2 3\n");
+  EXPECT_EQ(run.status, 1);
+  EXPECT_EQ(run.out,
+            "OK state=idle\nERR unknown-command 'nope' is not a command; 'help' lists them\n"
+            "OK placed 1 2 3\n");
+}
+
+TEST_F(RacConsoleTest, SkipsBlankAndCommentLinesAndHandlesALastLineWithoutNewline) {
+  const ConsoleRun run = pipe("\n# campaign notes\n  \nlearn on\nstatus");
+  EXPECT_EQ(run.status, 0) << run.err;
+  EXPECT_EQ(run.out, "OK learning on\nOK state=idle\n");
+}
+
+TEST_F(RacConsoleTest, ReportsBadLinesFromStdinAsErr) {
+  const ConsoleRun run = pipe(std::string(300, 'x') + "\nstatus \x01\nstatus\n");
+  EXPECT_EQ(run.status, 1);
+  EXPECT_EQ(run.out,
+            "ERR line-too-long line of 300 bytes; the limit is 256\n"
+            "ERR bad-bytes byte 0x01 at offset 7 is not printable ASCII\nOK state=idle\n");
+}
+
+TEST_F(RacConsoleTest, RunsOneCommandGivenAsArguments) {
+  const ConsoleRun run = pipe("", {"kb", "load", "my kb.ekb"});
+  EXPECT_EQ(run.status, 0) << run.err;
+  EXPECT_EQ(run.out, "OK loaded my kb.ekb\n");
+}
+
+TEST_F(RacConsoleTest, StopsAfterQuit) {
+  const ConsoleRun run = pipe("quit\nstatus\n");
+  EXPECT_EQ(run.status, 0) << run.err;
+  EXPECT_EQ(run.out, "OK bye\n");
+}
+
+TEST_F(RacConsoleTest, WaitsForTheEventOfALongCommand) {
+  const ConsoleRun run = pipe("tick\n", {"--wait-event", "tick"});
+  EXPECT_EQ(run.status, 0) << run.err;
+  EXPECT_EQ(run.out, "OK started tick\nEVENT tick done ticked\n");
+}
+
+TEST_F(RacConsoleTest, PrintsEventsThatArriveBetweenReplies) {
+  const ConsoleRun run = pipe("subscribe tick\ntick\nstatus\n", {"--wait-event", "tick"});
+  EXPECT_EQ(run.status, 0) << run.err;
+  // The event may come before or after status's reply; it is printed either way, once.
+  EXPECT_NE(run.out.find("EVENT tick done ticked\n"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("OK started tick\n"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("OK state=idle\n"), std::string::npos) << run.out;
+}
+
+TEST(RacConsole, ExitsTwoNamingThePathWhenNoServerListens) {
+  rac::test::TempDir dir;
+  const auto missing = (dir / "nobody.sock").string();
+  const ConsoleRun run = run_console({"--socket", missing}, "status\n");
+  EXPECT_EQ(run.status, 2);
+  EXPECT_NE(run.err.find(missing), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("No such file or directory"), std::string::npos) << run.err;
+}
+
+TEST(RacConsole, FindsTheServerAtTheSharedDefaultPath) {
+  rac::test::TempDir runtime;
+  ::setenv("XDG_RUNTIME_DIR", runtime.path().c_str(), 1);
+  ServerConfig config;  // socket_path from default_socket_path()
+  config.socket_path = default_socket_path();
+  ASSERT_EQ(config.socket_path, runtime / "rac/console.sock");
+  LogCapture log;
+  config.log = log.sink();
+  TestCell cell;
+  ConsoleServer server(config, make_test_registry(cell));
+  server.start();
+  const ConsoleRun run = run_console({}, "status\n");  // inherits XDG_RUNTIME_DIR; no --socket
+  ::unsetenv("XDG_RUNTIME_DIR");
+  EXPECT_EQ(run.status, 0) << run.err;
+  EXPECT_EQ(run.out, "OK state=idle\n");
+}
+
+TEST(RacConsole, AuthenticatesOverTcpWithTheTokenFromTheEnvironment) {
+  ServerConfig config;
+  config.tcp = TcpListenerConfig{"127.0.0.1", 0, "tcp-token-for-the-test"};
+  ServerUnderTest cell_server(config);
+  const std::string port = std::to_string(cell_server.server->tcp_port());
+  ::setenv("RAC_CONSOLE_TOKEN", "tcp-token-for-the-test", 1);
+  const ConsoleRun good = run_console({"--tcp", port}, "status\n");
+  ::setenv("RAC_CONSOLE_TOKEN", "wrong-token-for-the-test", 1);
+  const ConsoleRun bad = run_console({"--tcp", port}, "status\n");
+  ::unsetenv("RAC_CONSOLE_TOKEN");
+  EXPECT_EQ(good.status, 0) << good.err;
+  EXPECT_EQ(good.out, "OK state=idle\n");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("ERR unauthorised wrong token"), std::string::npos) << bad.err;
+}
+
+}  // namespace
+}  // namespace rac::console::test
