@@ -6,6 +6,8 @@ add_library(rac_sim STATIC
   section.cpp
   parts.cpp
   contact_model.cpp
+  puma_motion.cpp
+  sensor_physics.cpp
 )
 target_include_directories(rac_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(rac_sim PRIVATE RAC_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")

@@ -1,0 +1,76 @@
+// The PUMA's motion errors against BRIEF's measured table.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "io/sim/puma_motion.hpp"
+#include "tests/support/alloc_counter.hpp"
+
+namespace rac::sim {
+namespace {
+
+constexpr const char* kAxis[6] = {"X", "Y", "Z", "Rx", "Ry", "Rz"};
+
+TEST(PumaMotion, MeanStepAndSpreadOverAThousandStepsMatchTheTable) {
+  const PumaErrorConfig config;
+  for (int k = 0; k < 6; ++k) {
+    PumaMotion arm(config, 42 + k);
+    PumaMotion::Vector6 step{};
+    step[k] = k < 3 ? config.nominal_linear_step_mm : config.nominal_angular_step_deg;
+    double sum = 0, sum2 = 0, leak_max = 0, leak_sum = 0;
+    constexpr int kSteps = 1000;
+    for (int i = 0; i < kSteps; ++i) {
+      const auto moved = arm.execute(step);  // same direction: no backlash
+      sum += moved[k];
+      sum2 += moved[k] * moved[k];
+      const double leak = moved[config.axes[k].leak_axis] / moved[k];
+      leak_max = std::max(leak_max, leak);
+      leak_sum += leak;
+    }
+    const double mean = sum / kSteps;
+    const double sd = std::sqrt(sum2 / kSteps - mean * mean);
+    EXPECT_NEAR(mean, config.axes[k].mean_step, 0.1 * config.axes[k].mean_step) << kAxis[k];
+    EXPECT_NEAR(sd, config.axes[k].spread, 0.1 * config.axes[k].spread) << kAxis[k];
+    // The leak never exceeds BRIEF's worst case and is, on average, half of it.
+    EXPECT_LE(leak_max, config.axes[k].leak_ratio + 1e-12) << kAxis[k];
+    EXPECT_NEAR(leak_sum / kSteps, 0.5 * config.axes[k].leak_ratio, 0.1 * config.axes[k].leak_ratio)
+        << kAxis[k];
+  }
+}
+
+TEST(PumaMotion, AReversalLosesTheBacklash) {
+  PumaErrorConfig config;
+  config.axes[0].spread = 0.0;
+  PumaMotion arm(config, 1);
+  const double forward = arm.execute({0.4, 0, 0, 0, 0, 0})[0];
+  const double back = arm.execute({-0.4, 0, 0, 0, 0, 0})[0];
+  const double again = arm.execute({-0.4, 0, 0, 0, 0, 0})[0];
+  EXPECT_NEAR(forward, 0.394, 1e-12);
+  EXPECT_NEAR(back, -(0.394 - config.backlash_mm), 1e-12);
+  EXPECT_NEAR(again, -0.394, 1e-12);
+}
+
+TEST(PumaMotion, IsDeterministicForASeedAndAllocatesNothing) {
+  PumaMotion a({}, 7), b({}, 7), c({}, 8);
+  rac::test::AllocationScope scope;
+  bool differs = false;
+  for (int i = 0; i < 100; ++i) {
+    const PumaMotion::Vector6 cmd{0.4, 0, -0.4, 0, 0, 0.2};
+    const auto x = a.execute(cmd), y = b.execute(cmd), z = c.execute(cmd);
+    EXPECT_EQ(x, y);
+    differs = differs || x != z;
+  }
+  EXPECT_EQ(scope.count(), 0u);
+  EXPECT_TRUE(differs);
+}
+
+TEST(PumaMotion, ErrorsOffMovesExactly) {
+  PumaErrorConfig config;
+  config.errors_enabled = false;
+  PumaMotion arm(config, 3);
+  const PumaMotion::Vector6 cmd{0.4, -0.2, 0.1, 0.2, 0, -0.2};
+  EXPECT_EQ(arm.execute(cmd), cmd);
+}
+
+}  // namespace
+}  // namespace rac::sim
