@@ -1,5 +1,6 @@
 #include "nnc/fuzzy_art.hpp"
 
+#include <algorithm>
 #include <cassert>
 #include <cmath>
 #include <string>
@@ -24,19 +25,40 @@ FuzzyArt::FuzzyArt(Eigen::Index features, Eigen::Index capacity, double alpha, d
   overlap_.setZero(capacity);
   choice_.setZero(capacity);
   reset_.assign(static_cast<std::size_t>(capacity), 0);
+  heap_.assign(static_cast<std::size_t>(capacity), 0);
+}
+
+namespace {
+/// Column-major weights seen with a compile-time row count when 2M is 12 (the cell's 6 F/T
+/// inputs): the min/sum over a column then unrolls into straight vector code.
+template <int kRows>
+using Columns = Eigen::Map<const Eigen::Matrix<double, kRows, Eigen::Dynamic>>;
+template <int kRows>
+using Column = Eigen::Map<const Eigen::Matrix<double, kRows, 1>>;
+}  // namespace
+
+template <int kRows>
+void FuzzyArt::sweep(const double* input) noexcept {
+  const Eigen::Index rows = 2 * features_;
+  const Columns<kRows> w(weights_.data(), rows, committed_);
+  const Column<kRows> in(input, rows);
+  for (Eigen::Index j = 0; j < committed_; ++j) {
+    overlap_[j] = w.col(j).cwiseMin(in).sum();
+    choice_[j] = overlap_[j] / (alpha_ + norms_[j]);
+  }
 }
 
 void FuzzyArt::begin_search(const Eigen::Ref<const Eigen::VectorXd>& coded) noexcept {
   assert(coded.size() == 2 * features_);
   input_ = coded.data();
-  const Eigen::Map<const Eigen::VectorXd> input(input_, 2 * features_);
-  // One contiguous column per node: the inner min/sum vectorises and has no branch.
-  for (Eigen::Index j = 0; j < committed_; ++j) {
-    overlap_[j] = weights_.col(j).cwiseMin(input).sum();
+  if (features_ == 6) {
+    sweep<12>(input_);
+  } else {
+    sweep<Eigen::Dynamic>(input_);
   }
-  choice_.head(committed_) =
-      overlap_.head(committed_).cwiseQuotient((norms_.head(committed_).array() + alpha_).matrix());
   std::fill(reset_.begin(), reset_.begin() + committed_, std::uint8_t{0});
+  scanned_ = false;
+  heap_built_ = false;
 }
 
 double FuzzyArt::uncommitted_choice() const noexcept {
@@ -44,20 +66,59 @@ double FuzzyArt::uncommitted_choice() const noexcept {
   return m / (alpha_ + 2.0 * m);
 }
 
-Eigen::Index FuzzyArt::next_choice() const noexcept {
+Eigen::Index FuzzyArt::next_choice() noexcept {
   Eigen::Index best = kNone;
-  double best_choice = 0.0;
-  for (Eigen::Index j = 0; j < committed_; ++j) {
-    // Strict '>' keeps the lowest index on ties.
-    if (reset_[static_cast<std::size_t>(j)] == 0 && (best == kNone || choice_[j] > best_choice)) {
-      best = j;
-      best_choice = choice_[j];
+  if (!scanned_) {  // most searches end at their first candidate: one linear scan
+    scanned_ = true;
+    for (Eigen::Index j = 0; j < committed_; ++j) {
+      if (reset_[static_cast<std::size_t>(j)] == 0 && (best == kNone || before(j, best))) best = j;
     }
+  } else {
+    const auto later = [this](Eigen::Index a, Eigen::Index b) { return before(b, a); };
+    if (!heap_built_) {
+      heap_size_ = 0;
+      for (Eigen::Index j = 0; j < committed_; ++j) {
+        if (reset_[static_cast<std::size_t>(j)] == 0) heap_[heap_size_++] = j;
+      }
+      std::make_heap(heap_.begin(), heap_.begin() + static_cast<std::ptrdiff_t>(heap_size_), later);
+      heap_built_ = true;
+    }
+    while (heap_size_ > 0 && reset_[static_cast<std::size_t>(heap_.front())] != 0) {
+      std::pop_heap(heap_.begin(), heap_.begin() + static_cast<std::ptrdiff_t>(heap_size_), later);
+      --heap_size_;
+    }
+    if (heap_size_ > 0) best = heap_.front();
   }
-  if (committed_ < capacity() && (best == kNone || uncommitted_choice() > best_choice)) {
+  if (committed_ < capacity() && (best == kNone || uncommitted_choice() > choice_[best])) {
     return kUncommitted;
   }
   return best;
+}
+
+template <int kRows>
+Eigen::Index FuzzyArt::best_match_fixed(const double* input, double rho) const noexcept {
+  const Eigen::Index rows = 2 * features_;
+  const Columns<kRows> w(weights_.data(), rows, committed_);
+  const Column<kRows> in(input, rows);
+  Eigen::Index best = kNone;
+  double best_choice = 0.0;
+  for (Eigen::Index j = 0; j < committed_; ++j) {
+    const double overlap = w.col(j).cwiseMin(in).sum();
+    const double choice = overlap / (alpha_ + norms_[j]);
+    if (overlap / static_cast<double>(features_) >= rho &&
+        (best == kNone || choice > best_choice)) {
+      best = j;
+      best_choice = choice;
+    }
+  }
+  return best;
+}
+
+Eigen::Index FuzzyArt::best_match(const Eigen::Ref<const Eigen::VectorXd>& coded,
+                                  double rho) const noexcept {
+  assert(coded.size() == 2 * features_);
+  return features_ == 6 ? best_match_fixed<12>(coded.data(), rho)
+                        : best_match_fixed<Eigen::Dynamic>(coded.data(), rho);
 }
 
 Eigen::Index FuzzyArt::commit() noexcept {

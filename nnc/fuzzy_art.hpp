@@ -57,7 +57,11 @@ class FuzzyArt {
 
   /// The node that wins the choice among those not yet reset: a committed index, kUncommitted
   /// (its T_u beats every remaining committed node, and a node is free), or kNone.
-  [[nodiscard]] Eigen::Index next_choice() const noexcept;
+  /// The first call of a search is one linear scan; a search that goes on (resets) builds a
+  /// max-heap of the candidates once, so a long match-tracking search costs O(N + k log N)
+  /// for k resets instead of O(k N). Either way the order is the same strict order: higher
+  /// T_j first, lower index on ties.
+  [[nodiscard]] Eigen::Index next_choice() noexcept;
   /// Removes committed node j from the rest of this search.
   void reset(Eigen::Index j) noexcept { reset_[static_cast<std::size_t>(j)] = 1; }
 
@@ -83,7 +87,20 @@ class FuzzyArt {
   /// Plain Fuzzy ART presentation with vigilance rho in [0, 1]: search, then commit or learn.
   Outcome present(const Eigen::Ref<const Eigen::VectorXd>& coded, double rho) noexcept;
 
+  /// Prediction helper: the committed node with the highest T_j among those whose match is
+  /// >= rho (lowest index on ties), or kNone; one fused sweep, no search state is changed.
+  [[nodiscard]] Eigen::Index best_match(const Eigen::Ref<const Eigen::VectorXd>& coded,
+                                        double rho) const noexcept;
+
  private:
+  template <int kRows>
+  void sweep(const double* input) noexcept;
+  template <int kRows>
+  [[nodiscard]] Eigen::Index best_match_fixed(const double* input, double rho) const noexcept;
+  [[nodiscard]] bool before(Eigen::Index a, Eigen::Index b) const noexcept {
+    return choice_[a] > choice_[b] || (choice_[a] == choice_[b] && a < b);
+  }
+
   Eigen::Index features_;
   double alpha_;
   double beta_;
@@ -93,6 +110,10 @@ class FuzzyArt {
   Eigen::VectorXd overlap_;  // |I ∧ w_j| of the current search
   Eigen::VectorXd choice_;   // T_j of the current search
   std::vector<std::uint8_t> reset_;
+  std::vector<Eigen::Index> heap_;  // candidates of a long search (max-heap by before())
+  std::size_t heap_size_ = 0;
+  bool scanned_ = false;  // the first (linear) pick of this search was made
+  bool heap_built_ = false;
   const double* input_ = nullptr;  // the current search's coded input (2M values)
 };
 

@@ -136,15 +136,8 @@ Prediction FuzzyArtmap::predict(const Eigen::Ref<const Eigen::VectorXd>& a) noex
     return out;
   }
   complement_code(a, coded_a_);
-  art_a_.begin_search(coded_a_);
-  double best_choice = 0.0;
-  for (Eigen::Index j = 0; j < art_a_.committed(); ++j) {
-    if (art_a_.match(j) >= params_.rho_a &&
-        (out.category_a < 0 || art_a_.choice(j) > best_choice)) {
-      out.category_a = j;
-      best_choice = art_a_.choice(j);
-    }
-  }
+  const Eigen::Index best = art_a_.best_match(coded_a_, params_.rho_a);
+  out.category_a = best == FuzzyArt::kNone ? -1 : best;
   if (out.category_a < 0 || label_of(out.category_a) == kNoLabel) return out;
   out.category_b = label_of(out.category_a);
   out.status = PredictStatus::kPredicted;

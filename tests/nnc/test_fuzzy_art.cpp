@@ -1,6 +1,9 @@
 // Fuzzy ART equations on vectors small enough to check on paper (α = 0.5, M = 2).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <vector>
+
 #include "nnc/complement_code.hpp"
 #include "nnc/errors.hpp"
 #include "nnc/fuzzy_art.hpp"
@@ -116,6 +119,48 @@ TEST(FuzzyArt, UncommittedNodeCanWinBeforeEveryCommittedNodeIsReset) {
   const auto out = art.present(far, 0.0);  // even with ρ = 0 the new node wins
   EXPECT_TRUE(out.committed);
   EXPECT_EQ(out.node, 1);
+}
+
+TEST(FuzzyArt, LongSearchesVisitNodesInStrictChoiceOrder) {
+  // 40 committed nodes; walking the whole search (reset after reset, through the heap) must
+  // give exactly the order of a sort by (T_j descending, index ascending), with the
+  // uncommitted node where T_u first beats the rest.
+  FuzzyArt art(2, 64, 0.01, 1.0);
+  for (int k = 0; k < 40; ++k) {
+    const Eigen::VectorXd i = coded((k * 37 % 40) / 40.0, (k * 11 % 40) / 40.0);
+    (void)art.present(i, 1.0);
+  }
+  ASSERT_EQ(art.committed(), 40);
+  const Eigen::VectorXd probe = coded(0.31, 0.77);
+  art.begin_search(probe);
+  std::vector<Eigen::Index> expected(40);
+  for (Eigen::Index j = 0; j < 40; ++j) expected[static_cast<std::size_t>(j)] = j;
+  std::sort(expected.begin(), expected.end(), [&](Eigen::Index a, Eigen::Index b) {
+    return art.choice(a) > art.choice(b) || (art.choice(a) == art.choice(b) && a < b);
+  });
+  int visited = 0;
+  for (const Eigen::Index j : expected) {
+    if (art.choice(j) < art.uncommitted_choice()) {
+      EXPECT_EQ(art.next_choice(), FuzzyArt::kUncommitted);
+      break;
+    }
+    ASSERT_EQ(art.next_choice(), j);
+    art.reset(j);
+    ++visited;
+  }
+  EXPECT_GT(visited, 10);  // the heap, not only the first linear scan, was exercised
+}
+
+TEST(FuzzyArt, BestMatchIsTheHighestChoiceMeetingVigilance) {
+  FuzzyArt art(2, 4, 0.5, 1.0);
+  const Eigen::VectorXd first = coded(0.2, 0.6);
+  const Eigen::VectorXd second = coded(0.9, 0.1);
+  (void)art.present(first, 1.0);
+  (void)art.present(second, 1.0);
+  const Eigen::VectorXd probe = coded(0.4, 0.5);  // overlaps 1.7 (match 0.85) and 1.1 (0.55)
+  EXPECT_EQ(art.best_match(probe, 0.5), 0);
+  EXPECT_EQ(art.best_match(probe, 0.85), 0);
+  EXPECT_EQ(art.best_match(probe, 0.86), FuzzyArt::kNone);
 }
 
 TEST(FuzzyArt, FullModuleReportsNoNode) {
