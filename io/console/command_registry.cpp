@@ -202,10 +202,10 @@ std::string CommandRegistry::usage(const CommandSpec& spec) {
 Reply CommandRegistry::check_args(const CommandSpec& spec,
                                   std::span<const std::string> args) const {
   if (args.size() < spec.min_args || args.size() > spec.max_args) {
-    const std::string wanted = spec.min_args == spec.max_args
-                                   ? std::to_string(spec.min_args)
-                                   : std::to_string(spec.min_args) + ".." +
-                                         std::to_string(spec.max_args);
+    const std::string wanted =
+        spec.min_args == spec.max_args
+            ? std::to_string(spec.min_args)
+            : std::to_string(spec.min_args) + ".." + std::to_string(spec.max_args);
     return Reply::error(ErrorCode::kBadArguments,
                         spec.name + " takes " + wanted + " argument(s), got " +
                             std::to_string(args.size()) + "; usage: " + usage(spec));

@@ -62,19 +62,19 @@ using ClientId = std::uint64_t;
 
 /// What a handler receives.
 struct CommandCall {
-  std::string_view command;             ///< "status", "kb load", ...
-  std::span<const std::string> args;    ///< validated arguments (after the command's words)
-  ClientId client = 0;                  ///< who sent it
+  std::string_view command;           ///< "status", "kb load", ...
+  std::span<const std::string> args;  ///< validated arguments (after the command's words)
+  ClientId client = 0;                ///< who sent it
 };
 
 using Handler = std::function<Reply(const CommandCall&)>;
 
 struct CommandSpec {
-  std::string name;      ///< one or two lower-case words: "status", "kb load"
+  std::string name;           ///< one or two lower-case words: "status", "kb load"
   std::vector<ArgSpec> args;  ///< positional arguments; the last one repeats up to max_args
   std::size_t min_args = 0;
-  std::size_t max_args = 0;   ///< must be >= min_args and, when args is empty, 0
-  std::string summary;   ///< one line: what the command does
+  std::size_t max_args = 0;  ///< must be >= min_args and, when args is empty, 0
+  std::string summary;       ///< one line: what the command does
   Handler handler;
 };
 

@@ -33,8 +33,8 @@ asio::ip::address loopback_address(const TcpListenerConfig& tcp) {
 
 void check_token(const std::string& token) {
   if (token.size() < kMinTokenBytes) {
-    throw ConsoleError("console tcp.token: " + std::to_string(token.size()) +
-                       " bytes; at least " + std::to_string(kMinTokenBytes) + " are required");
+    throw ConsoleError("console tcp.token: " + std::to_string(token.size()) + " bytes; at least " +
+                       std::to_string(kMinTokenBytes) + " are required");
   }
   for (const char c : token) {
     if (c <= ' ' || c > '~') {
@@ -76,7 +76,9 @@ std::string tcp_peer(TcpSocket& socket) {
 
 struct ConsoleServer::Impl {
   Impl(ServerConfig config, CommandRegistry registry)
-      : core(std::move(config), std::move(registry)), unix_acceptor(core.io), tcp_acceptor(core.io) {}
+      : core(std::move(config), std::move(registry)),
+        unix_acceptor(core.io),
+        tcp_acceptor(core.io) {}
 
   void open_unix();
   void open_tcp();
@@ -126,8 +128,9 @@ void ConsoleServer::Impl::open_tcp() {
 
 template <class Acceptor>
 void ConsoleServer::Impl::accept_next(Acceptor& acceptor, bool needs_auth) {
-  acceptor.async_accept([this, &acceptor, needs_auth](const boost::system::error_code& ec,
-                                                      typename Acceptor::protocol_type::socket socket) {
+  acceptor.async_accept([this, &acceptor, needs_auth](
+                            const boost::system::error_code& ec,
+                            typename Acceptor::protocol_type::socket socket) {
     if (ec == asio::error::operation_aborted) return;
     if (!ec) {
       std::string peer;
@@ -143,8 +146,8 @@ void ConsoleServer::Impl::accept_next(Acceptor& acceptor, bool needs_auth) {
                (full ? ", refused: too many clients" : ""));
       std::optional<Reply> refusal;
       if (full) {
-        refusal = Reply::error(ErrorCode::kBusy, "too many clients (" +
-                                                     std::to_string(core.config.max_clients) + ")");
+        refusal = Reply::error(
+            ErrorCode::kBusy, "too many clients (" + std::to_string(core.config.max_clients) + ")");
       }
       session->start(refusal);
     } else {
@@ -207,10 +210,10 @@ void ConsoleServer::stop() noexcept {
 
 void ConsoleServer::publish_event(std::string_view topic, std::string_view text) {
   if (!impl_->running) return;
-  asio::post(impl_->core.io, [impl = impl_.get(), topic = std::string(topic),
-                              line = format_event(topic, text)] {
-    impl->core.broadcast(topic, line);
-  });
+  asio::post(impl_->core.io,
+             [impl = impl_.get(), topic = std::string(topic), line = format_event(topic, text)] {
+               impl->core.broadcast(topic, line);
+             });
 }
 
 std::uint16_t ConsoleServer::tcp_port() const noexcept { return impl_->tcp_port; }

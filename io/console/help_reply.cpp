@@ -22,7 +22,9 @@ std::string entry(std::string_view usage, std::string_view summary) {
   return std::string(usage) + " -- " + std::string(summary);
 }
 
-std::string builtin_name(std::string_view usage) { return std::string(usage.substr(0, usage.find(' '))); }
+std::string builtin_name(std::string_view usage) {
+  return std::string(usage.substr(0, usage.find(' ')));
+}
 
 }  // namespace
 
@@ -42,18 +44,21 @@ Reply help_reply(const CommandRegistry& registry, std::span<const std::string> a
   std::string name = args[0];
   for (std::size_t i = 1; i < args.size(); ++i) name += " " + args[i];
   for (const auto& builtin : kBuiltins) {
-    if (builtin_name(builtin.usage) == name) return Reply::success(entry(builtin.usage, builtin.summary));
+    if (builtin_name(builtin.usage) == name)
+      return Reply::success(entry(builtin.usage, builtin.summary));
   }
   if (const auto* spec = registry.find(name)) {
     return Reply::success(entry(CommandRegistry::usage(*spec), spec->summary));
   }
   if (args.size() == 1 && registry.is_group(name)) {
     for (const auto* spec : registry.commands()) {
-      if (spec->name.starts_with(name + " ")) append(entry(CommandRegistry::usage(*spec), spec->summary));
+      if (spec->name.starts_with(name + " "))
+        append(entry(CommandRegistry::usage(*spec), spec->summary));
     }
     return Reply::success(text);
   }
-  return Reply::error(ErrorCode::kUnknownCommand, "'" + name + "' is not a command; 'help' lists them");
+  return Reply::error(ErrorCode::kUnknownCommand,
+                      "'" + name + "' is not a command; 'help' lists them");
 }
 
 }  // namespace rac::console

@@ -22,19 +22,19 @@ bool JobRunner::try_start(std::string topic, Work work) {
   if (thread_.joinable()) thread_.join();  // the previous job has already returned
   running_.store(true, std::memory_order_release);
   topic_ = topic;
-  thread_ = std::jthread([this, topic = std::move(topic), work = std::move(work)](
-                             std::stop_token stop) {
-    std::string outcome;
-    try {
-      outcome = "done " + work(stop);
-    } catch (const std::exception& e) {
-      outcome = std::string("failed ") + e.what();
-    } catch (...) {
-      outcome = "failed (unknown exception)";
-    }
-    running_.store(false, std::memory_order_release);
-    if (publish_) publish_(topic, outcome);
-  });
+  thread_ =
+      std::jthread([this, topic = std::move(topic), work = std::move(work)](std::stop_token stop) {
+        std::string outcome;
+        try {
+          outcome = "done " + work(stop);
+        } catch (const std::exception& e) {
+          outcome = std::string("failed ") + e.what();
+        } catch (...) {
+          outcome = "failed (unknown exception)";
+        }
+        running_.store(false, std::memory_order_release);
+        if (publish_) publish_(topic, outcome);
+      });
   return true;
 }
 

@@ -18,9 +18,9 @@
 namespace rac::console {
 
 struct FramedLine {
-  std::string_view text;     ///< the line without '\n' and without a trailing '\r'; empty if too_long
-  bool too_long = false;     ///< the line exceeded kMaxLineBytes and was dropped
-  std::size_t length = 0;    ///< the line's length in bytes as received (terminator excluded)
+  std::string_view text;   ///< the line without '\n' and without a trailing '\r'; empty if too_long
+  bool too_long = false;   ///< the line exceeded kMaxLineBytes and was dropped
+  std::size_t length = 0;  ///< the line's length in bytes as received (terminator excluded)
 };
 
 class LineFramer {
@@ -42,9 +42,9 @@ class LineFramer {
   bool end_of_line(const LineSink& sink);
 
   std::size_t max_line_bytes_;
-  std::string buffer_;               // reserved once; never grows beyond max_line_bytes_ + 1
-  std::size_t pending_length_ = 0;   // bytes of the present line so far, dropped ones included
-  bool dropping_ = false;            // the present line is too long
+  std::string buffer_;              // reserved once; never grows beyond max_line_bytes_ + 1
+  std::size_t pending_length_ = 0;  // bytes of the present line so far, dropped ones included
+  bool dropping_ = false;           // the present line is too long
 };
 
 }  // namespace rac::console

@@ -82,7 +82,9 @@ struct Reply {
   ErrorCode code = ErrorCode::kFailed;  ///< meaningful only when !ok
   std::string text;                     ///< OK text or error message; one line (sanitised)
 
-  [[nodiscard]] static Reply success(std::string text = {}) { return {true, ErrorCode::kFailed, std::move(text)}; }
+  [[nodiscard]] static Reply success(std::string text = {}) {
+    return {true, ErrorCode::kFailed, std::move(text)};
+  }
   [[nodiscard]] static Reply error(ErrorCode code, std::string message) {
     return {false, code, std::move(message)};
   }

@@ -36,18 +36,18 @@ class SocketSession final : public Session {
 
  private:
   void async_read(char* data, std::size_t size) override {
-    socket_.async_read_some(asio::buffer(data, size),
-                            [self = shared_from_this()](const boost::system::error_code& ec,
-                                                        std::size_t bytes) {
-                              static_cast<SocketSession&>(*self).on_read(ec, bytes);
-                            });
+    socket_.async_read_some(
+        asio::buffer(data, size),
+        [self = shared_from_this()](const boost::system::error_code& ec, std::size_t bytes) {
+          static_cast<SocketSession&>(*self).on_read(ec, bytes);
+        });
   }
   void async_write_front(const std::string& line) override {
-    asio::async_write(socket_, asio::buffer(line),
-                      [self = shared_from_this()](const boost::system::error_code& ec,
-                                                  std::size_t /*bytes*/) {
-                        static_cast<SocketSession&>(*self).on_written(ec);
-                      });
+    asio::async_write(
+        socket_, asio::buffer(line),
+        [self = shared_from_this()](const boost::system::error_code& ec, std::size_t /*bytes*/) {
+          static_cast<SocketSession&>(*self).on_written(ec);
+        });
   }
   void close_socket() noexcept override {
     boost::system::error_code ignored;
@@ -118,10 +118,10 @@ std::optional<Reply> Session::answer_unauthenticated(const std::vector<std::stri
     return Reply::success("authenticated");
   }
   const bool tried = !words.empty() && words[0] == "auth";
-  core_.log("console: client " + std::to_string(id_) + " (" + peer_ + ") refused: " +
-            (tried ? "wrong token" : "no auth line"));
-  deliver(format_reply(Reply::error(ErrorCode::kUnauthorised,
-                                    tried ? "wrong token" : "send 'auth <token>' first")));
+  core_.log("console: client " + std::to_string(id_) + " (" + peer_ +
+            ") refused: " + (tried ? "wrong token" : "no auth line"));
+  deliver(format_reply(
+      Reply::error(ErrorCode::kUnauthorised, tried ? "wrong token" : "send 'auth <token>' first")));
   close_after_flush();
   return std::nullopt;
 }
@@ -167,8 +167,8 @@ void Session::deliver(std::string_view line) {
   std::string framed = cut_to_reply_limit(std::string(line));
   framed.push_back('\n');
   if (output_bytes_ + framed.size() > core_.config.max_output_bytes) {
-    close("not reading its replies (" + std::to_string(output_bytes_) +
-          " bytes queued, limit " + std::to_string(core_.config.max_output_bytes) + ")");
+    close("not reading its replies (" + std::to_string(output_bytes_) + " bytes queued, limit " +
+          std::to_string(core_.config.max_output_bytes) + ")");
     return;
   }
   output_bytes_ += framed.size();
@@ -217,9 +217,8 @@ std::shared_ptr<Session> make_session(ServerCore& core, Socket socket, std::stri
                                                  needs_auth);
 }
 
-template std::shared_ptr<Session> make_session(ServerCore&,
-                                               asio::local::stream_protocol::socket, std::string,
-                                               bool);
+template std::shared_ptr<Session> make_session(ServerCore&, asio::local::stream_protocol::socket,
+                                               std::string, bool);
 template std::shared_ptr<Session> make_session(ServerCore&, asio::ip::tcp::socket, std::string,
                                                bool);
 

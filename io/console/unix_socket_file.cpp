@@ -41,8 +41,8 @@ void make_parent(const std::filesystem::path& path) {
   if (!std::filesystem::create_directories(parent, ec) && ec) {
     throw ConsoleError("console socket directory '" + parent.string() + "': " + ec.message());
   }
-  std::filesystem::permissions(parent, std::filesystem::perms::owner_all |
-                                           std::filesystem::perms::group_all, ec);
+  std::filesystem::permissions(
+      parent, std::filesystem::perms::owner_all | std::filesystem::perms::group_all, ec);
 }
 
 }  // namespace
@@ -67,7 +67,8 @@ void prepare_socket_path(const std::filesystem::path& path,
                          "': another server is listening on it");
     case Probe::kStale:
       if (::unlink(path.c_str()) != 0 && errno != ENOENT) {
-        throw ConsoleError(with_errno("console socket '" + path.string() + "': cannot remove stale file", errno));
+        throw ConsoleError(
+            with_errno("console socket '" + path.string() + "': cannot remove stale file", errno));
       }
       log("console: removed stale socket " + path.string());
       return;

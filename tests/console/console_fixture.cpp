@@ -41,11 +41,11 @@ bool LogCapture::contains(std::string_view needle) {
 
 CommandRegistry make_test_registry(TestCell& cell) {
   CommandRegistry registry;
-  registry.add_simple("status", "print the state", [](const CommandCall&) {
-    return Reply::success("state=idle");
-  });
+  registry.add_simple("status", "print the state",
+                      [](const CommandCall&) { return Reply::success("state=idle"); });
   registry.add({.name = "place",
-                .args = {{"dx", number_in(-50, 50)}, {"dy", number_in(-50, 50)},
+                .args = {{"dx", number_in(-50, 50)},
+                         {"dy", number_in(-50, 50)},
                          {"drz", number_in(-180, 180)}},
                 .min_args = 3,
                 .max_args = 3,
@@ -90,17 +90,16 @@ CommandRegistry make_test_registry(TestCell& cell) {
   registry.add_simple("boom", "a handler that throws", [](const CommandCall&) -> Reply {
     throw std::runtime_error("sensor on fire");
   });
-  registry.add_simple("multiline", "a handler whose text has line breaks", [](const CommandCall&) {
-    return Reply::success("one\ntwo\r\nthree");
-  });
-  registry.add_simple("slow", "a job that runs until the test releases it",
-                      [&cell](const CommandCall&) {
-                        return start_job(*cell.jobs, "slow", [&cell](std::stop_token stop) {
-                          std::unique_lock lock(cell.slow_mutex);
-                          cell.slow_released.wait(lock, stop, [&cell] { return cell.slow_release; });
-                          return std::string("finished");
-                        });
-                      });
+  registry.add_simple("multiline", "a handler whose text has line breaks",
+                      [](const CommandCall&) { return Reply::success("one\ntwo\r\nthree"); });
+  registry.add_simple(
+      "slow", "a job that runs until the test releases it", [&cell](const CommandCall&) {
+        return start_job(*cell.jobs, "slow", [&cell](std::stop_token stop) {
+          std::unique_lock lock(cell.slow_mutex);
+          cell.slow_released.wait(lock, stop, [&cell] { return cell.slow_release; });
+          return std::string("finished");
+        });
+      });
   registry.add_simple("tick", "a job that ends at once", [&cell](const CommandCall&) {
     return start_job(*cell.jobs, "tick", [](std::stop_token) { return std::string("ticked"); });
   });

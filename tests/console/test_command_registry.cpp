@@ -1,7 +1,6 @@
-#include "io/console/command_registry.hpp"
-
 #include <gtest/gtest.h>
 
+#include "io/console/command_registry.hpp"
 #include "io/console/console_error.hpp"
 #include "tests/console/console_fixture.hpp"
 
@@ -33,7 +32,8 @@ TEST_F(CommandRegistryTest, RunsAHandlerWithItsValidatedArguments) {
 }
 
 TEST_F(CommandRegistryTest, UnknownCommandsAreNamed) {
-  EXPECT_EQ(wire(registry, "Status"), "ERR unknown-command 'Status' is not a command; 'help' lists them");
+  EXPECT_EQ(wire(registry, "Status"),
+            "ERR unknown-command 'Status' is not a command; 'help' lists them");
 }
 
 TEST_F(CommandRegistryTest, WrongArgumentCountsAreRefusedBeforeTheHandler) {
@@ -48,10 +48,12 @@ TEST_F(CommandRegistryTest, WrongArgumentCountsAreRefusedBeforeTheHandler) {
 }
 
 TEST_F(CommandRegistryTest, ArgumentsFailingTheirChecksAreRefusedWithTheReason) {
-  EXPECT_EQ(wire(registry, "place 1 x 0"), "ERR bad-arguments place: argument 2 (dy) 'x' not a number");
+  EXPECT_EQ(wire(registry, "place 1 x 0"),
+            "ERR bad-arguments place: argument 2 (dy) 'x' not a number");
   EXPECT_EQ(wire(registry, "place 1 2 200"),
             "ERR bad-arguments place: argument 3 (drz) '200' out of range [-180, 180]");
-  EXPECT_EQ(wire(registry, "place nan 0 0"), "ERR bad-arguments place: argument 1 (dx) 'nan' not a number");
+  EXPECT_EQ(wire(registry, "place nan 0 0"),
+            "ERR bad-arguments place: argument 1 (dx) 'nan' not a number");
   EXPECT_EQ(wire(registry, "place 1e400 0 0"),
             "ERR bad-arguments place: argument 1 (dx) '1e400' not a number");
   EXPECT_EQ(wire(registry, "learn maybe"),
@@ -65,7 +67,8 @@ TEST_F(CommandRegistryTest, ArgumentsFailingTheirChecksAreRefusedWithTheReason) 
 
 TEST_F(CommandRegistryTest, GroupsNameTheirSubcommands) {
   EXPECT_EQ(wire(registry, "kb"), "ERR bad-arguments kb needs a subcommand: load|save|show");
-  EXPECT_EQ(wire(registry, "kb frob"), "ERR bad-arguments kb: unknown subcommand 'frob' (load|save|show)");
+  EXPECT_EQ(wire(registry, "kb frob"),
+            "ERR bad-arguments kb: unknown subcommand 'frob' (load|save|show)");
   EXPECT_EQ(wire(registry, "kb save \"/tmp/a b.ekb\""), "OK saved /tmp/a b.ekb");
   EXPECT_EQ(wire(registry, "kb show"), "OK patterns=0");
 }
@@ -93,10 +96,17 @@ TEST(CommandRegistry, RefusesInconsistentRegistrations) {
   EXPECT_THROW(registry.add_simple("a b c", "three words", ok), ConsoleError);
   EXPECT_THROW(registry.add_simple("", "empty", ok), ConsoleError);
   EXPECT_THROW(registry.add_simple("nohandler", "x", Handler{}), ConsoleError);
-  EXPECT_THROW(registry.add({.name = "x", .args = {{"a"}}, .min_args = 2, .max_args = 1, .summary = "", .handler = ok}),
+  EXPECT_THROW(registry.add({.name = "x",
+                             .args = {{"a"}},
+                             .min_args = 2,
+                             .max_args = 1,
+                             .summary = "",
+                             .handler = ok}),
                ConsoleError);
-  EXPECT_THROW(registry.add({.name = "y", .args = {}, .min_args = 0, .max_args = 1, .summary = "", .handler = ok}),
-               ConsoleError);
+  EXPECT_THROW(
+      registry.add(
+          {.name = "y", .args = {}, .min_args = 0, .max_args = 1, .summary = "", .handler = ok}),
+      ConsoleError);
   registry.add_simple("status", "fine", ok);
   EXPECT_THROW(registry.add_simple("status now", "clashes with command", ok), ConsoleError);
 }

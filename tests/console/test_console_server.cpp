@@ -28,7 +28,8 @@ TEST_F(ConsoleServerTest, GreetsWithABannerNamingTheProtocol) {
 TEST_F(ConsoleServerTest, AnswersEachCommandWithOneOkOrErrLine) {
   EXPECT_EQ(ask(client, "status"), "OK state=idle");
   EXPECT_EQ(ask(client, "place -0.8 -0.4 0"), "OK placed -0.8 -0.4 0");
-  EXPECT_EQ(ask(client, "frobnicate"), "ERR unknown-command 'frobnicate' is not a command; 'help' lists them");
+  EXPECT_EQ(ask(client, "frobnicate"),
+            "ERR unknown-command 'frobnicate' is not a command; 'help' lists them");
   EXPECT_EQ(ask(client, "learn sideways"),
             "ERR bad-arguments learn: argument 1 (on|off|start|stop) 'sideways' must be one of "
             "on|off|start|stop");
@@ -61,8 +62,10 @@ TEST_F(ConsoleServerTest, RefusesALineOverTheLimitOnceAndRecovers) {
 TEST_F(ConsoleServerTest, RefusesBinaryBytesNamingTheFirstOne) {
   EXPECT_EQ(ask_raw(client, std::string("place 1 2 3\0\n", 13)),
             "ERR bad-bytes byte 0x00 at offset 11 is not printable ASCII");
-  EXPECT_EQ(ask(client, "status\x7f"), "ERR bad-bytes byte 0x7F at offset 6 is not printable ASCII");
-  EXPECT_EQ(ask(client, "echo caf\xc3\xa9"), "ERR bad-bytes byte 0xC3 at offset 8 is not printable ASCII");
+  EXPECT_EQ(ask(client, "status\x7f"),
+            "ERR bad-bytes byte 0x7F at offset 6 is not printable ASCII");
+  EXPECT_EQ(ask(client, "echo caf\xc3\xa9"),
+            "ERR bad-bytes byte 0xC3 at offset 8 is not printable ASCII");
   EXPECT_EQ(ask(client, "\x1b[A"), "ERR bad-bytes byte 0x1B at offset 0 is not printable ASCII");
   EXPECT_EQ(cell_server.cell.place_calls, 0);
 }
@@ -76,7 +79,8 @@ TEST_F(ConsoleServerTest, AnswersEveryLineOfRandomGarbageWithErrAndChangesNothin
   }
   garbage.push_back('\n');
   std::size_t expected_replies = 0;
-  for (std::size_t start = 0, end; (end = garbage.find('\n', start)) != std::string::npos; start = end + 1) {
+  for (std::size_t start = 0, end; (end = garbage.find('\n', start)) != std::string::npos;
+       start = end + 1) {
     if (expects_reply(std::string_view(garbage).substr(start, end - start))) ++expected_replies;
   }
   ASSERT_GT(expected_replies, 10u);
@@ -108,7 +112,8 @@ TEST_F(ConsoleServerTest, HelpListsEveryCommandWithItsUsage) {
   EXPECT_EQ(ask(client, "help kb"),
             "OK kb load FILE -- load the knowledge base; kb save FILE -- save the knowledge base; "
             "kb show -- summarise the knowledge base");
-  EXPECT_EQ(ask(client, "help nothing"), "ERR unknown-command 'nothing' is not a command; 'help' lists them");
+  EXPECT_EQ(ask(client, "help nothing"),
+            "ERR unknown-command 'nothing' is not a command; 'help' lists them");
 }
 
 TEST_F(ConsoleServerTest, QuitSaysByeAndCloses) {
@@ -126,10 +131,12 @@ TEST_F(ConsoleServerTest, ServesSeveralClientsEachWithItsOwnReplies) {
   for (int i = 0; i < 8; ++i) clients.push_back(greeted(cell_server.socket));
   for (int round = 0; round < 3; ++round) {
     for (std::size_t i = 0; i < clients.size(); ++i) {
-      ASSERT_TRUE(clients[i].send_line("echo c" + std::to_string(i) + " r" + std::to_string(round)));
+      ASSERT_TRUE(
+          clients[i].send_line("echo c" + std::to_string(i) + " r" + std::to_string(round)));
     }
     for (std::size_t i = clients.size(); i-- > 0;) {
-      EXPECT_EQ(clients[i].read_line(), "OK <c" + std::to_string(i) + "><r" + std::to_string(round) + ">");
+      EXPECT_EQ(clients[i].read_line(),
+                "OK <c" + std::to_string(i) + "><r" + std::to_string(round) + ">");
     }
   }
   EXPECT_EQ(cell_server.server->client_count(), 9u);
@@ -142,7 +149,7 @@ TEST_F(ConsoleServerTest, EventsReachOnlySubscribedClients) {
   cell_server.server->publish_event("insert", "done ok depth=12.0");
   cell_server.server->publish_event("bias", "moved 0.4 lb");
   EXPECT_EQ(client.read_line(), "EVENT insert done ok depth=12.0");
-  EXPECT_EQ(ask(other, "status"), "OK state=idle");  // the event did not go to `other`
+  EXPECT_EQ(ask(other, "status"), "OK state=idle");   // the event did not go to `other`
   EXPECT_EQ(ask(client, "status"), "OK state=idle");  // nor the bias event to `client`
   EXPECT_EQ(ask(client, "unsubscribe insert"), "OK subscribed to campaign");
   EXPECT_EQ(ask(other, "subscribe"), "OK subscribed to all events");

@@ -46,7 +46,7 @@ TEST(ConsoleSlowClients, AClientThatVanishesMidReplyIsForgotten) {
   {
     auto gone = greeted(cell_server.socket);
     ASSERT_TRUE(gone.send_line("help"));
-  }  // closed before reading the reply
+  }                                                         // closed before reading the reply
   ASSERT_TRUE(cell_server.log.wait_for("client 1 (unix"));  // its close line
   EXPECT_TRUE(cell_server.log.contains("disconnected") || cell_server.log.contains("failed"));
   auto next = greeted(cell_server.socket);

@@ -1,6 +1,6 @@
 // The optional TCP listener: loopback only, and a token before anything else.
-#include <gtest/gtest.h>
 #include <arpa/inet.h>
+#include <gtest/gtest.h>
 #include <ifaddrs.h>
 #include <netinet/in.h>
 
@@ -76,7 +76,8 @@ TEST(ConsoleTcp, UnauthenticatedClientsGetNoEvents) {
 
 TEST(ConsoleTcp, RefusesNonLoopbackAddressesAndWeakTokens) {
   EXPECT_NE(config_error(with_tcp("0.0.0.0")).find("not a loopback address"), std::string::npos);
-  EXPECT_NE(config_error(with_tcp("192.168.1.10")).find("not a loopback address"), std::string::npos);
+  EXPECT_NE(config_error(with_tcp("192.168.1.10")).find("not a loopback address"),
+            std::string::npos);
   EXPECT_NE(config_error(with_tcp("::")).find("not a loopback address"), std::string::npos);
   EXPECT_NE(config_error(with_tcp("localhost")).find("not an IP address"), std::string::npos);
   EXPECT_NE(config_error(with_tcp("127.0.0.1", "short")).find("at least 16"), std::string::npos);

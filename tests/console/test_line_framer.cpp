@@ -1,6 +1,6 @@
-#include "io/console/line_framer.hpp"
-
 #include <gtest/gtest.h>
+
+#include "io/console/line_framer.hpp"
 
 namespace rac::console {
 namespace {
@@ -17,7 +17,8 @@ Seen feed(LineFramer& framer, std::string_view bytes, std::size_t chunk = 0) {
     return true;
   };
   if (chunk == 0) chunk = bytes.size();
-  for (std::size_t at = 0; at < bytes.size(); at += chunk) framer.feed(bytes.substr(at, chunk), sink);
+  for (std::size_t at = 0; at < bytes.size(); at += chunk)
+    framer.feed(bytes.substr(at, chunk), sink);
   return seen;
 }
 

@@ -1,6 +1,6 @@
-#include "io/console/line_protocol.hpp"
-
 #include <gtest/gtest.h>
+
+#include "io/console/line_protocol.hpp"
 
 namespace rac::console {
 namespace {
@@ -78,13 +78,15 @@ TEST(LineProtocol, BlankAndCommentLinesAreIgnoredOthersAnswered) {
 }
 
 TEST(LineProtocol, SplitsWordsOnRunsOfBlanks) {
-  EXPECT_EQ(words("  place\t-2.5  -2.5 0 "), (std::vector<std::string>{"place", "-2.5", "-2.5", "0"}));
+  EXPECT_EQ(words("  place\t-2.5  -2.5 0 "),
+            (std::vector<std::string>{"place", "-2.5", "-2.5", "0"}));
   EXPECT_TRUE(words("   ").empty());
 }
 
 TEST(LineProtocol, QuotesGroupAndJoinLikeTheShell) {
   EXPECT_EQ(words(R"(kb load "my kb.ekb")"), (std::vector<std::string>{"kb", "load", "my kb.ekb"}));
-  EXPECT_EQ(words(R"(echo 'a "b"' "c 'd'")"), (std::vector<std::string>{"echo", "a \"b\"", "c 'd'"}));
+  EXPECT_EQ(words(R"(echo 'a "b"' "c 'd'")"),
+            (std::vector<std::string>{"echo", "a \"b\"", "c 'd'"}));
   EXPECT_EQ(words(R"(a"b c"d)"), (std::vector<std::string>{"ab cd"}));
   EXPECT_EQ(words(R"(echo "" '')"), (std::vector<std::string>{"echo", "", ""}));
   EXPECT_EQ(words(R"("say \"hi\" \\ \n")"), (std::vector<std::string>{R"(say "hi" \ \n)"}));
@@ -107,7 +109,8 @@ TEST(LineProtocol, RefusesMoreWordsThanALineMayHold) {
 }
 
 TEST(LineProtocol, QuotedWordsTokeniseBackUnchanged) {
-  for (const std::string word : {"plain", "two words", "", "q\"uote", "back\\slash", "it's", "#x"}) {
+  for (const std::string word :
+       {"plain", "two words", "", "q\"uote", "back\\slash", "it's", "#x"}) {
     EXPECT_EQ(words("cmd " + quote_word(word)), (std::vector<std::string>{"cmd", word})) << word;
   }
 }

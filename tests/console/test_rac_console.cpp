@@ -27,13 +27,14 @@ std::string read_all(int fd) {
   std::string text;
   std::array<char, 4096> chunk{};
   ssize_t n = 0;
-  while ((n = ::read(fd, chunk.data(), chunk.size())) > 0) text.append(chunk.data(), static_cast<std::size_t>(n));
+  while ((n = ::read(fd, chunk.data(), chunk.size())) > 0)
+    text.append(chunk.data(), static_cast<std::size_t>(n));
   return text;
 }
 
 // ConsoleRun rac-console with `args`, feeding `input` on stdin (a pipe, so pipe mode).
 ConsoleRun run_console(const std::vector<std::string>& args, const std::string& input,
-                char** env = environ) {
+                       char** env = environ) {
   std::array<int, 2> in{}, out{}, err{};
   EXPECT_EQ(::pipe2(in.data(), O_CLOEXEC), 0);
   EXPECT_EQ(::pipe2(out.data(), O_CLOEXEC), 0);

@@ -39,7 +39,8 @@ ClientConnection connect(const Options& options) {
   return ClientConnection::connect_unix(options.socket);
 }
 
-// Read the banner and, over TCP, authenticate. @return the banner, or nullopt after printing why not.
+// Read the banner and, over TCP, authenticate. @return the banner, or nullopt after printing why
+// not.
 std::optional<std::string> greet(ClientConnection& connection, const Options& options) {
   auto banner = connection.read_line();
   if (!banner || rac::console::classify_server_line(*banner) != ServerLineKind::kBanner) {
@@ -52,9 +53,8 @@ std::optional<std::string> greet(ClientConnection& connection, const Options& op
     std::cerr << "rac-console: --tcp needs the token in $RAC_CONSOLE_TOKEN\n";
     return std::nullopt;
   }
-  const auto reply = connection.send_line(std::string("auth ") + token)
-                         ? connection.read_reply()
-                         : std::nullopt;
+  const auto reply =
+      connection.send_line(std::string("auth ") + token) ? connection.read_reply() : std::nullopt;
   if (!reply || rac::console::classify_server_line(*reply) != ServerLineKind::kOk) {
     std::cerr << "rac-console: authentication failed: " << reply.value_or("(closed)") << '\n';
     return std::nullopt;
@@ -77,7 +77,8 @@ int main(int argc, char** argv) {
   Options options;
   CLI::App app{"rac-console: operator console of the Robotic Assembly Controller"};
   app.add_option("--socket", options.socket, "console socket path")->capture_default_str();
-  app.add_option("--tcp", options.tcp_port, "connect to 127.0.0.1:PORT (token in $RAC_CONSOLE_TOKEN)")
+  app.add_option("--tcp", options.tcp_port,
+                 "connect to 127.0.0.1:PORT (token in $RAC_CONSOLE_TOKEN)")
       ->check(CLI::Range(1, 65535));
   app.add_option("--wait-event", options.wait_topic,
                  "pipe mode: after the last command, wait for an EVENT with this topic");
@@ -93,7 +94,8 @@ int main(int argc, char** argv) {
       std::istringstream input(join_command(options.command));
       return tool::run_pipe_mode(connection, input, std::cout, pipe);
     }
-    if (::isatty(STDIN_FILENO) == 0) return tool::run_pipe_mode(connection, std::cin, std::cout, pipe);
+    if (::isatty(STDIN_FILENO) == 0)
+      return tool::run_pipe_mode(connection, std::cin, std::cout, pipe);
     std::cout << *banner << '\n';
     return tool::run_interactive_mode(connection);
   } catch (const rac::console::ConsoleError& e) {
