@@ -33,6 +33,7 @@
 
 #include "io/console/command_registry.hpp"
 #include "io/console/socket_path.hpp"
+#include "rt/core/clock.hpp"
 
 namespace rac::console {
 
@@ -55,6 +56,9 @@ struct ServerConfig {
   std::size_t max_clients = 16;
   /// Bytes queued for one client that it has not read yet [bytes]; >= 2 * kMaxReplyBytes.
   std::size_t max_output_bytes = 256 * 1024;
+  /// A handler that runs longer than this [ns] (measured on rt::real_clock()) is logged with
+  /// its command's name: it held up every client, and its work belongs in a JobRunner.
+  rt::Nanos handler_budget = 10 * rt::kNanosPerMilli;
   /// Log sink for connects, disconnects, dropped clients and stale sockets (server thread and
   /// start()/stop() caller). Empty: spdlog's default logger.
   std::function<void(std::string_view)> log;

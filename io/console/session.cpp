@@ -107,7 +107,21 @@ std::optional<Reply> Session::answer(const FramedLine& line) {
   if (!tokens.ok()) return Reply::error(ErrorCode::kBadArguments, tokens.error);
   if (!authenticated_) return answer_unauthenticated(tokens.words);
   if (CommandRegistry::is_reserved(tokens.words.front())) return answer_builtin(tokens.words);
-  return core_.registry.dispatch(tokens.words, id_);
+  return timed_dispatch(tokens.words);
+}
+
+Reply Session::timed_dispatch(const std::vector<std::string>& words) {
+  const rt::Nanos start = rt::real_clock().now();
+  Reply reply = core_.registry.dispatch(words, id_);
+  const rt::Nanos took = rt::real_clock().now() - start;
+  if (took > core_.config.handler_budget) {
+    core_.log("console: command '" + sanitise(words.front()) + "' from client " +
+              std::to_string(id_) + " ran " + std::to_string(rt::to_millis(took)) +
+              " ms, over the handler budget of " +
+              std::to_string(rt::to_millis(core_.config.handler_budget)) +
+              " ms; long work belongs in a JobRunner");
+  }
+  return reply;
 }
 
 std::optional<Reply> Session::answer_unauthenticated(const std::vector<std::string>& words) {

@@ -49,6 +49,8 @@ class Session : public std::enable_shared_from_this<Session> {
   [[nodiscard]] std::optional<Reply> answer_unauthenticated(const std::vector<std::string>& words);
   /// help, subscribe, unsubscribe, auth, quit (the registry's reserved names).
   [[nodiscard]] std::optional<Reply> answer_builtin(const std::vector<std::string>& words);
+  /// Run a registry command, logging it when it overran ServerConfig::handler_budget.
+  [[nodiscard]] Reply timed_dispatch(const std::vector<std::string>& words);
   Reply subscribe(std::span<const std::string> topics, bool on);
   void close_after_flush();
 

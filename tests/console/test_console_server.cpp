@@ -185,6 +185,27 @@ TEST(ConsoleServerLimits, TellsTheClientOverTheLimitItIsBusy) {
   EXPECT_EQ(ask(fourth, "status"), "OK state=idle");
 }
 
+TEST(ConsoleServerLimits, LogsAHandlerThatOverrunsItsBudget) {
+  ServerConfig config;
+  config.handler_budget = -1;  // every handler overruns it
+  ServerUnderTest cell_server(config);
+  auto client = greeted(cell_server.socket);
+  EXPECT_EQ(ask(client, "status"), "OK state=idle");
+  EXPECT_TRUE(cell_server.log.wait_for("command 'status' from client 1 ran"));
+  EXPECT_FALSE(cell_server.log.contains("command 'help'"));
+}
+
+TEST(ConsoleServerLimits, DoesNotLogHandlersWithinBudget) {
+  ServerConfig config;
+  config.handler_budget = 3600 * rt::kNanosPerSecond;  // no handler can overrun this
+  ServerUnderTest cell_server(config);
+  auto client = greeted(cell_server.socket);
+  EXPECT_EQ(ask(client, "status"), "OK state=idle");
+  EXPECT_EQ(ask(client, "quit"), "OK bye");
+  ASSERT_TRUE(cell_server.log.wait_for(") closed"));
+  EXPECT_FALSE(cell_server.log.contains("over the handler budget"));
+}
+
 TEST(ConsoleServerLimits, RefusesBadConfigValuesNamingThem) {
   ServerConfig config;
   config.max_clients = 0;
