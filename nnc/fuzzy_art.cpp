@@ -125,8 +125,11 @@ Eigen::Index FuzzyArt::commit() noexcept {
   assert(committed_ < capacity() && input_ != nullptr);
   const Eigen::Index j = committed_++;
   weights_.col(j) = Eigen::Map<const Eigen::VectorXd>(input_, 2 * features_);
-  norms_[j] = static_cast<double>(features_);  // |I| = M for complement-coded inputs
-  reset_[static_cast<std::size_t>(j)] = 1;     // not a candidate again in this search
+  // |w| is always the same sum of the stored column (here and in learn()), never the
+  // algebraic |I| = M: x + (1 - x) need not round to exactly 1, and a norm that differed by
+  // one ulp between a fresh node and a relearnt one would change tie-breaks.
+  norms_[j] = weights_.col(j).sum();
+  reset_[static_cast<std::size_t>(j)] = 1;  // not a candidate again in this search
   return j;
 }
 
@@ -135,7 +138,6 @@ bool FuzzyArt::learn(Eigen::Index j) noexcept {
   const Eigen::Map<const Eigen::VectorXd> input(input_, 2 * features_);
   auto w = weights_.col(j);
   bool changed = false;
-  double norm = 0.0;
   for (Eigen::Index i = 0; i < w.size(); ++i) {
     // β (I ∧ w) + (1 - β) w written as w - β (w - I ∧ w): with rounding it can never exceed
     // w (weights never increase), and fast learning (β = 1) takes I ∧ w exactly.
@@ -143,9 +145,8 @@ bool FuzzyArt::learn(Eigen::Index j) noexcept {
     const double updated = beta_ == 1.0 ? fuzzy_and : w[i] - beta_ * (w[i] - fuzzy_and);
     changed = changed || updated != w[i];
     w[i] = updated;
-    norm += updated;
   }
-  norms_[j] = norm;
+  norms_[j] = w.sum();
   return changed;
 }
 

@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <vector>
 
 #include "nnc/derived_pkb.hpp"
 #include "nnc/errors.hpp"
@@ -15,7 +16,25 @@ namespace {
 struct KbOptions {
   std::string file;
   std::string kind;
+  int probes = 1000;
 };
+
+/// Deterministic probe patterns (splitmix64, so every platform draws the same ones), each
+/// value uniform in [0.25, 0.75]: wrenches within ±half full scale on every axis.
+std::vector<Pattern> probe_patterns(int n) {
+  std::uint64_t state = 0x5eed;
+  auto next = [&state] {
+    std::uint64_t z = (state += 0x9e3779b97f4a7c15ull);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    return static_cast<double>((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
+  };
+  std::vector<Pattern> out(static_cast<std::size_t>(std::max(n, 0)));
+  for (Pattern& p : out) {
+    for (int k = 0; k < 6; ++k) p[k] = 0.25 + 0.5 * next();
+  }
+  return out;
+}
 
 Eigen::Index capacity_for(const KnowledgeBase& kb) {
   return std::max<Eigen::Index>(1, static_cast<Eigen::Index>(kb.size()) * kb.params().epochs);
@@ -80,6 +99,11 @@ int run_compare(const KbOptions& o) {
             << "recalled_full=" << right_full << '/' << kb.size() << '\n'
             << "recalled_incremental=" << right_incremental << '/' << kb.size() << '\n'
             << "predictions_agree=" << agree << '/' << kb.size() << '\n';
+  std::size_t probe_agree = 0;
+  const auto probes = probe_patterns(o.probes);
+  for (const Pattern& p : probes)
+    probe_agree += full.predict(p).motion == incremental.predict(p).motion;
+  std::cout << "probes_agree=" << probe_agree << '/' << probes.size() << '\n';
   return 0;
 }
 
@@ -111,8 +135,11 @@ void add_kb(CLI::App& app, Runner& run) {
   });
   file_command(*kb, "show", "print it as a table with each pattern's category", *o)
       ->callback([&run, o] { run = [o] { return run_show(*o); }; });
-  file_command(*kb, "compare", "full retraining against incremental training", *o)
-      ->callback([&run, o] { run = [o] { return run_compare(*o); }; });
+  CLI::App* compare =
+      file_command(*kb, "compare", "full retraining against incremental training", *o);
+  compare->add_option("--probes", o->probes, "random probe patterns to compare predictions on")
+      ->capture_default_str();
+  compare->callback([&run, o] { run = [o] { return run_compare(*o); }; });
   CLI::App* derive = kb->add_subcommand("derive", "write a PKB derived from the BRIEF rules");
   derive->add_option("KIND", o->kind, "chamfered, chamferless or chamfer-prime")->required();
   derive->add_option("FILE", o->file, "file to write (atomically)")->required();

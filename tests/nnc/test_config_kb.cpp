@@ -31,6 +31,24 @@ TEST_P(ConfigKb, LoadsEqualsTheDerivationAndIsRecalled) {
   }
 }
 
+TEST_P(ConfigKb, FullRetrainAndIncrementalTrainingBuildTheSameNetworkOnThePkb) {
+  // On the derived PKBs every pair commits its own category in the first epoch, so the second
+  // epoch of a full retrain changes nothing: both ways give bit-identical weights.
+  const KnowledgeBase kb = derived_pkb(GetParam().kind);
+  MotionNetwork full(FamParams{}, 64);
+  MotionNetwork incremental(FamParams{}, 64);
+  const RebuildReport report = full.rebuild(kb.pairs());
+  for (const KbPair& pair : kb.pairs()) (void)incremental.train(pair.pattern, pair.motion);
+  EXPECT_TRUE(report.converged);
+  ASSERT_EQ(full.categories(), static_cast<Eigen::Index>(kb.size()));
+  ASSERT_EQ(incremental.categories(), full.categories());
+  for (Eigen::Index j = 0; j < full.categories(); ++j) {
+    EXPECT_EQ(Eigen::VectorXd(full.artmap().art_a().weights(j)),
+              Eigen::VectorXd(incremental.artmap().art_a().weights(j)));
+    EXPECT_EQ(full.artmap().art_a().weight_norm(j), incremental.artmap().art_a().weight_norm(j));
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(
     Files, ConfigKb,
     ::testing::Values(Shipped{"pkb_chamfered.csv", PkbKind::kChamfered, 12},

@@ -193,6 +193,33 @@ TEST(FuzzyArtmap, ParametersAcceptTheirClosedRangesAndRejectTheRest) {
   EXPECT_THROW(validate(q), ParameterError);
 }
 
+TEST(FuzzyArtmap, SecondEpochRepairsWhatOnePassLeavesWrong) {
+  // Pairs (0,B) (0.1,A) (0.5,A) (0.2,B), B = label 1. One pass (incremental training): the
+  // A box grows to [0.1, 0.5] and the B box to [0, 0.2], so 0.1 now chooses the B box
+  // (T = 0.8/0.801 > 0.6/0.601) and is mispredicted. The second epoch of a full retrain
+  // presents (0.1, A) again: the B box mismatches, ρ_a = 0.801 rejects the A box (0.6), and a
+  // third node [0.1] A is committed; every pair is then recalled.
+  const double xs[] = {0.0, 0.1, 0.5, 0.2};
+  const int labels[] = {1, 0, 0, 1};
+  FuzzyArtmap one_pass(1, 2, 8, 2, cell_params());
+  FuzzyArtmap two_epochs(1, 2, 8, 2, cell_params());
+  for (int epoch = 0; epoch < 2; ++epoch) {
+    for (int i = 0; i < 4; ++i) {
+      if (epoch == 0) (void)one_pass.train_one(value(xs[i]), label(labels[i]));
+      (void)two_epochs.train_one(value(xs[i]), label(labels[i]));
+    }
+  }
+  EXPECT_EQ(one_pass.art_a().committed(), 2);
+  EXPECT_EQ(two_epochs.art_a().committed(), 3);
+  // ART_b nodes are numbered by first appearance: B (first seen) is node 0, A is node 1.
+  EXPECT_EQ(one_pass.predict(value(0.1)).category_b, 0);    // B: wrong
+  EXPECT_EQ(two_epochs.predict(value(0.1)).category_b, 1);  // A: right
+  EXPECT_EQ(two_epochs.predict(value(0.1)).category_a, 2);
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_EQ(two_epochs.predict(value(xs[i])).category_b, labels[i] == 1 ? 0 : 1) << xs[i];
+  }
+}
+
 TEST(FuzzyArtmap, ClearForgetsEverything) {
   FuzzyArtmap net(1, 2, 8, 2, cell_params());
   (void)net.train_one(value(0.2), label(0));
