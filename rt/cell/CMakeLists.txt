@@ -6,6 +6,7 @@ add_library(rac_cell STATIC
   campaign/campaign_report.cpp
   campaign/campaign_runner.cpp
   campaign/cellsim_process.cpp
+  campaign/simulated_cell.cpp
   config/learning_profile_file.cpp
   config/rac_config.cpp
   config/toml_reader.cpp
@@ -30,7 +31,7 @@ target_compile_definitions(rac_cell PRIVATE RAC_SOURCE_CONFIG_DIR="${PROJECT_SOU
 add_subdirectory(sampler)  # the 8 kHz JR3 sampler loop
 add_subdirectory(alter)    # the 28 ms ALTER scheduler
 
-add_executable(rac app/rac_main.cpp app/campaign_command.cpp)
+add_executable(rac app/rac_main.cpp app/campaign_command.cpp app/console_commands.cpp app/run_command.cpp)
 target_link_libraries(rac PRIVATE rac_cell CLI11::CLI11 rac_warnings)
 
 add_executable(rac-latency tools/rac_latency.cpp)

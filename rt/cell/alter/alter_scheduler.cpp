@@ -19,7 +19,7 @@ AlterScheduler::AlterScheduler(const AlterSchedulerConfig& config, val::SerialLi
       status_box_(status),
       events_(events),
       monitor_(rt::DeadlineConfig{config.near_miss_fraction, 2, 2}) {
-  if (config_.silence_timeout <= 0) config_.silence_timeout = config_.timing.period * 3 / 2;
+  if (config_.silence_timeout <= 0) config_.silence_timeout = config_.timing.period * 5 / 2;
   status_.host_budget = config_.timing.nominal_host_budget();
   publish();
 }
@@ -94,7 +94,6 @@ StepResult AlterScheduler::step(rt::Nanos max_wait) noexcept {
   if (r.status == IoStatus::kTimeout) {
     if (watching && t_read >= silence_at) {
       silence_reported_ = true;
-      finish_unconfirmed(t_read);
       enter_fault(LinkState::kSilent, LinkEventKind::kSilence, 0, t_read);
       return StepResult::kSilence;
     }
@@ -143,9 +142,6 @@ void AlterScheduler::handle_frame(std::span<const std::uint8_t> data, rt::Nanos 
 }
 
 void AlterScheduler::handle_start(const val::AlterStart& m, rt::Nanos t) noexcept {
-  std::array<std::uint8_t, val::kMaxFramedMessage> frame{};
-  const val::EncodeResult e = val::encode_framed(val::Ack{m.mode}, frame);
-  if (e.ok()) (void)line_->write_all({frame.data(), e.size}, config_.timing.period);
   finish_unconfirmed(t);  // a session that ended without a verdict (silence)
   status_.state = LinkState::kActive;
   status_.mode = m.mode;
@@ -154,6 +150,10 @@ void AlterScheduler::handle_start(const val::AlterStart& m, rt::Nanos t) noexcep
   silence_reported_ = false;
   have_reply_ = false;
   total_offset_ = {};
+  publish();  // before the ack: whoever sees VAL's "ALTER started" sees this session
+  std::array<std::uint8_t, val::kMaxFramedMessage> frame{};
+  const val::EncodeResult e = val::encode_framed(val::Ack{m.mode}, frame);
+  if (e.ok()) (void)line_->write_all({frame.data(), e.size}, config_.timing.period);
   emit(LinkEventKind::kAlterStarted, t, 0,
        static_cast<std::uint32_t>(m.mode.frame) |
            (static_cast<std::uint32_t>(m.mode.accumulation) << 1));

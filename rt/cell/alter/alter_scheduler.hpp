@@ -14,7 +14,7 @@
 //     (period - wire time of both messages, io/val/link_timing.hpp); the full cycle as VAL
 //     sees it (turnaround + both wire times) goes to its own histogram.
 //
-// Safety: an abort, silence (no request within silence_timeout), a broken line, or two
+// Safety: an abort, silence (no request for silence_timeout), a broken line, or two
 // near-misses/misses in a row raise the fault flag; the fault, or set_safe_state(true),
 // forces zero increments (cumulative mode) or holds the confirmed offset (non-cumulative).
 // The cell pauses the NNC and tells the operator (LinkEvent channel). The fault stays until
@@ -50,7 +50,13 @@ struct AlterSchedulerConfig {
   double near_miss_fraction = 0.5;  // share of the host budget above which a reply is a near-miss
   double max_linear_step = 1.0;     // per-cycle limit on dx, dy, dz [mm]
   double max_angle_step = 0.5;      // per-cycle limit on drx, dry, drz [deg]
-  rt::Nanos silence_timeout = 0;    // no request for this long: silence [ns]; 0 = 1.5 periods
+  /// No request for this long after the last one is silence [ns]; 0 = 2.5 periods. One lost
+  /// request legitimately leaves a 2-period gap (VAL repeats it a period later), so the
+  /// timeout must exceed 2 periods; 2.5 periods is 1.5 periods after the first missing
+  /// request was due, which keeps detection within two periods of it. The command in flight
+  /// stays unresolved through silence: a later abort, NOALTER or request settles it; a new
+  /// handshake or a line break reports it kUnconfirmed.
+  rt::Nanos silence_timeout = 0;
   rt::Nanos idle_wait = 20 * rt::kNanosPerMilli;  // run(): longest wait in one step [ns]
 };
 

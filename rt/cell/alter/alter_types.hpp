@@ -3,6 +3,8 @@
 // completions, link status and link events out. All trivially copyable, so they travel
 // through rac::rt::SpscChannel / rac::rt::Mailbox without allocation.
 #include <cstdint>
+#include <string>
+#include <string_view>
 
 #include "io/val/alter_messages.hpp"
 #include "io/val/frame_codec.hpp"
@@ -95,5 +97,14 @@ struct HostFaultPlan {
   std::uint64_t corrupt_first = 0;  // first cycle whose reply goes out with a bad check byte
   std::uint32_t corrupt_count = 0;
 };
+
+}  // namespace rac::cell
+
+namespace rac::cell {
+
+/// One line for the operator: "ALTER abort from VAL: reply timeout (request 11)". Not RT.
+[[nodiscard]] std::string describe(const LinkEvent& event);
+/// "waiting for start", "active", ... Not RT.
+[[nodiscard]] std::string_view to_string(LinkState state) noexcept;
 
 }  // namespace rac::cell

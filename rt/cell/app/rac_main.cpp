@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "rt/cell/app/campaign_command.hpp"
+#include "rt/cell/app/run_command.hpp"
 #include "rt/cell/doctor.hpp"
 
 int main(int argc, char** argv) {
@@ -15,8 +16,11 @@ int main(int argc, char** argv) {
   auto* doctor = app.add_subcommand("doctor", "report the machine's real-time capabilities");
   rac::cell::CampaignCommand campaign;
   campaign.add_to(app);
+  rac::cell::RunCommand run;
+  run.add_to(app);
   CLI11_PARSE(app, argc, argv);
   if (doctor->parsed()) return rac::cell::run_doctor(std::cout);
   if (campaign.parsed()) return campaign.run();
+  if (run.parsed()) return run.run();
   return 0;
 }

@@ -3,6 +3,7 @@
 // other exactly as an operator would through the console (place the peg, run the insertion,
 // reposition after a stop), and reports.
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -22,6 +23,14 @@ struct CampaignOptions {
   std::filesystem::path out_dir = "rac-out";
   bool quiet = false;                       // no per-insertion progress lines
 };
+
+class CellController;
+
+/// Runs a plan's insertions on a running controller, repositioning after each stop, and
+/// returns the per-insertion part of the report (figures filled from the controller).
+/// `cancelled` is polled between insertions (the console's stop of a campaign job).
+CampaignReport run_plan(CellController& cell, const CampaignPlan& plan, bool quiet,
+                        const std::function<bool()>& cancelled = {});
 
 /// Runs the campaign and returns its report (also written as out_dir/report.json, traces,
 /// the saved EKB and the cellsim log). @throw CampaignError / ConfigError / CellsimError on

@@ -67,7 +67,8 @@ CellController::CellController(const RacConfig& config, CellProfile profile,
       out_dir_(std::move(out_dir)),
       clock_(*links_.clock),
       sampler_(links_.jr3, sampler_config(config.sensor)),
-      capture_(sampler_, clock_, capture_config(config.sensor)) {
+      capture_(sampler_, clock_, capture_config(config.sensor)),
+      pending_insertion_(config.insertion) {
   std::filesystem::create_directories(out_dir_);
   alter_ = std::make_unique<AlterScheduler>(alter_config(config.alter, config.alter.baud),
                                             links_.alter, clock_, commands_, completions_,
@@ -86,6 +87,30 @@ CellController::CellController(const RacConfig& config, CellProfile profile,
 
 CellController::~CellController() { stop(); }
 
+bool CellController::bias_now() { return sensor_port_->bias().has_value(); }
+
+std::string CellController::get_param(const std::string& name) const {
+  std::lock_guard lock(params_mutex_);
+  if (name == "max_steps") return std::to_string(pending_insertion_.max_steps);
+  if (name == "end_depth_mm") return std::to_string(pending_insertion_.end_depth_mm);
+  return "unknown";
+}
+
+std::string CellController::set_param(const std::string& name, double value) {
+  std::lock_guard lock(params_mutex_);
+  if (name == "max_steps") {
+    if (value < 1 || value > 100000 || value != static_cast<int>(value)) return "max_steps must be a whole number 1..100000";
+    pending_insertion_.max_steps = static_cast<int>(value);
+    return "";
+  }
+  if (name == "end_depth_mm") {
+    if (value < 0.5 || value > 20) return "end_depth_mm must be 0.5..20";
+    pending_insertion_.end_depth_mm = value;
+    return "";
+  }
+  return "unknown parameter " + name;
+}
+
 const RtStatus& CellController::start() {
   if (config_.threads.lock_memory) rt_.mlockall = rt::lock_memory().ok;
   const bool sim = links_.simulated && clock_.kind() == rt::ClockKind::kSim;
@@ -103,6 +128,7 @@ const RtStatus& CellController::start() {
                 rt_.sampler.to_text().c_str(), rt_.alter.to_text().c_str(),
                 rt::to_millis(alter_->host_budget()));
   log_event(buf);
+  refresh_status();
   return rt_;
 }
 
@@ -197,6 +223,8 @@ bool CellController::save_ekb(const nnc::KnowledgeBase& kb) {
 }
 
 void CellController::before_step(int insertion, int step) {
+  refresh_status();
+  std::lock_guard lock(step_faults_mutex_);
   for (auto it = step_faults_.begin(); it != step_faults_.end();) {
     const bool now = it->insertion == static_cast<std::uint64_t>(insertion) &&
                      (!it->step || it->step == static_cast<std::uint64_t>(step));
@@ -229,7 +257,12 @@ InsertionReport CellController::insert(const InsertionPlan& plan, int index) {
     failed.comment = "the ALTER session did not start";
     return failed;
   }
-  ProcedureContext ctx{config_.insertion,
+  InsertionConfig insertion;
+  {
+    std::lock_guard lock(params_mutex_);
+    insertion = pending_insertion_;
+  }
+  ProcedureContext ctx{insertion,
                        config_.sensor,
                        profile_,
                        *nnc_,
@@ -251,6 +284,7 @@ InsertionReport CellController::insert(const InsertionPlan& plan, int index) {
     report = run_insertion(ctx, plan, index);
   }
   end_alter_session();
+  refresh_status();
   return report;
 }
 
@@ -289,13 +323,17 @@ void CellController::inject(const InjectSpec& spec) {
     case FaultKind::kValSilent:
     case FaultKind::kSensorFreeze:
     case FaultKind::kSaturate:
-    case FaultKind::kDrift:
+    case FaultKind::kDrift: {
+      std::lock_guard lock(step_faults_mutex_);
       step_faults_.push_back(spec);
       break;
-    default:
+    }
+    default: {
       if (!links_.simulated) throw InjectSpecError(spec.text + ": needs the simulated cell");
+      std::lock_guard lock(step_faults_mutex_);
       step_faults_.push_back(spec);
       break;
+    }
   }
   log_event("planned " + spec.text);
 }
@@ -303,6 +341,7 @@ void CellController::inject(const InjectSpec& spec) {
 void CellController::load_knowledge_base(const std::filesystem::path& file) {
   const nnc::KnowledgeBase kb = nnc::load_knowledge_base(file, profile_.learning.kb_capacity);
   nnc_ = std::make_unique<nnc::NncController>(profile_.learning, kb.scaling(), kb);
+ refresh_status();
   log_event("knowledge base loaded: " + file.string() + " (" + std::to_string(kb.size()) + " pairs)");
 }
 
@@ -346,20 +385,42 @@ void CellController::fill_figures(CampaignReport& report) {
   report.faults = faults();
 }
 
-std::string CellController::status_line() {
+std::string CellController::status_line() const {
+  std::lock_guard lock(status_mutex_);
+  return status_ + " safety=" + safety_.describe_active() +
+         " alter_cycles=" + std::to_string(alter_->cycles_answered()) +
+         " repeated=" + std::to_string(alter_->repeated()) + " aborts=" + std::to_string(alter_->aborted());
+}
+
+std::string CellController::latency_line() const {
+  std::string out;
+  if (const auto* loop = sampler_thread_->loop()) {
+    out += "sampler_wakeup: " + loop->wakeup_latency().summary().to_text() + "; ";
+    out += "sampler_work: " + loop->work_time().summary().to_text() + "; ";
+  }
+  out += "alter_turnaround: " + alter_->monitor().used().summary().to_text() + "; ";
+  out += "alter_full_cycle: " + alter_->full_cycle().summary().to_text() + "; ";
+  out += "alter_deadline: met=" + std::to_string(alter_->monitor().met()) +
+         " near_misses=" + std::to_string(alter_->monitor().near_misses()) +
+         " late=" + std::to_string(alter_->monitor().missed()) + "; ";
+  out += "nnc_predict: " + predict_time_.summary().to_text() + "; ";
+  out += "nnc_retrain: " + retrain_time_.summary().to_text();
+  return out;
+}
+
+void CellController::refresh_status() {
   char buf[400];
   const auto& s = nnc_->stats();
   std::snprintf(buf, sizeof buf,
-                "clock=%s safety=%s kb=%zu learnt=%zu state=%s alter_cycles=%llu repeated=%llu "
-                "aborts=%llu sched_fifo=%s mlockall=%s insertion=%u",
-                std::string(rt::to_string(clock_.kind())).c_str(), safety_.describe_active().c_str(),
+                "clock=%s profile=%s kb=%zu learnt=%zu learning=%s insertion=%u step=%u "
+                "new_patterns=%u sched_fifo=%s mlockall=%s rt_fallback=%s",
+                std::string(rt::to_string(clock_.kind())).c_str(), profile_.name.c_str(),
                 nnc_->knowledge_base().size(), nnc_->knowledge_base().learnt_size(),
-                std::string(nnc::to_string(nnc_->state())).c_str(),
-                static_cast<unsigned long long>(alter_->cycles_answered()),
-                static_cast<unsigned long long>(alter_->repeated()),
-                static_cast<unsigned long long>(alter_->aborted()), rt_.sched_fifo() ? "yes" : "no",
-                rt_.mlockall ? "yes" : "no", s.insertion);
-  return buf;
+                std::string(nnc::to_string(nnc_->state())).c_str(), s.insertion, s.steps,
+                s.new_patterns, rt_.sched_fifo() ? "yes" : "no", rt_.mlockall ? "yes" : "no",
+                rt::rt_fallback_active() ? "yes" : "no");
+  std::lock_guard lock(status_mutex_);
+  status_ = buf;
 }
 
 }  // namespace rac::cell

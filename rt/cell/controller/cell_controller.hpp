@@ -83,6 +83,12 @@ class CellController {
 
   /// The operator's reset: clears each safety cause whose condition is gone.
   Safety::ResetResult reset();
+  /// Tares the sensor now (control thread). @return false on a sensor fault.
+  bool bias_now();
+  /// Run-time parameters (max_steps, end_depth_mm): read and change from any thread; a change
+  /// applies from the next insertion. set_param returns "" or the reason it refused.
+  [[nodiscard]] std::string get_param(const std::string& name) const;
+  [[nodiscard]] std::string set_param(const std::string& name, double value);
   /// Runs a supervisor (VAL monitor) command and returns its reply.
   val::SupervisorReply supervisor(const std::string& command);
 
@@ -99,8 +105,12 @@ class CellController {
 
   /// Fills the report's loop, link and RT figures.
   void fill_figures(CampaignReport& report);
-  /// One line for `status`: key=value pairs.
-  [[nodiscard]] std::string status_line();
+  /// One line for `status`: key=value pairs. Any thread: the control thread refreshes a
+  /// snapshot after every step, so this never touches the running NNC.
+  [[nodiscard]] std::string status_line() const;
+  /// The latency summaries of the loops: sampler wake-up, ALTER turnaround and full cycle,
+  /// NNC predict and retrain. Any thread.
+  [[nodiscard]] std::string latency_line() const;
   /// The event log (safety trips and link events), oldest first.
   [[nodiscard]] std::vector<std::string> faults() const;
   /// Called (on the drain thread) for every new event line: the console's EVENT broadcast.
@@ -119,6 +129,7 @@ class CellController {
   void end_alter_session();
   void before_step(int insertion, int step);
   bool save_ekb(const nnc::KnowledgeBase& kb);
+  void refresh_status();  // control thread
 
   RacConfig config_;
   CellProfile profile_;
@@ -143,7 +154,12 @@ class CellController {
   rt::LatencyHistogram retrain_time_;
   bool biased_before_ = false;
   std::string current_parts_;
+  std::mutex step_faults_mutex_;          // console thread adds, control thread fires
   std::vector<InjectSpec> step_faults_;  // insertion/step-triggered faults, not yet fired
+  mutable std::mutex params_mutex_;
+  InsertionConfig pending_insertion_;    // set_param writes, insert() copies at its start
+  mutable std::mutex status_mutex_;
+  std::string status_;                   // snapshot for status_line()
 
   std::thread drain_;
   std::atomic<bool> drain_stop_{false};

@@ -1,0 +1,101 @@
+#include "rt/cell/app/run_command.hpp"
+
+#include <signal.h>
+
+#include <iostream>
+#include <memory>
+#include <optional>
+
+#include "io/console/console_server.hpp"
+#include "io/console/socket_path.hpp"
+#include "io/jr3/mapping.hpp"
+#include "nnc/kb_file.hpp"
+#include "rt/cell/app/console_commands.hpp"
+#include "rt/cell/campaign/simulated_cell.hpp"
+#include "rt/cell/config/learning_profile_file.hpp"
+#include "rt/cell/config/rac_config.hpp"
+
+namespace rac::cell {
+namespace {
+
+// Blocks SIGINT/SIGTERM in every thread (set before any thread starts) and waits for one.
+sigset_t block_stop_signals() {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  return set;
+}
+
+CellLinks hardware_links(const RacConfig& c, std::optional<jr3::MappedArea>& jr3) {
+  jr3 = jr3::map_pci_area(jr3::pci_resource_path(c.sensor.pci_device));
+  return CellLinks{&rt::real_clock(), jr3->area, val::SerialLine::open({c.alter.device, c.alter.baud}),
+                   val::SerialLine::open({c.supervisor.device, c.supervisor.baud}), false};
+}
+
+}  // namespace
+
+void RunCommand::add_to(CLI::App& app) {
+  sub_ = app.add_subcommand("run", "the controller daemon with its operator console");
+  sub_->add_option("--config-dir", config_dir_, "configuration directory (default ./config, then the source tree's)");
+  sub_->add_option("--clock", clock_, "simulated cell only: real (default) or sim")->check(CLI::IsMember({"sim", "real"}));
+  sub_->add_option("--socket", socket_, "console socket path (default from rac.toml)");
+  sub_->add_option("--out", out_dir_, "output directory (EKB, logs)");
+}
+
+int RunCommand::run() {
+  const sigset_t stop_signals = block_stop_signals();
+  try {
+    const auto config_dir = find_config_dir(config_dir_);
+    const RacConfig config = load_rac_config(config_dir / "rac.toml");
+    const CellProfile profile = load_profile(profile_path(config_dir, config.nnc.profile));
+    const nnc::KnowledgeBase kb = nnc::load_knowledge_base(config_dir / config.nnc.kb, profile.learning.kb_capacity);
+    std::unique_ptr<SimulatedCell> sim;
+    std::optional<jr3::MappedArea> jr3;
+    std::filesystem::create_directories(out_dir_);
+    if (config.sensor.source == "sim") {
+      sim = std::make_unique<SimulatedCell>(
+          SimulatedCellOptions{config_dir, "circular-chamfered", 1, clock_, std::filesystem::path(out_dir_) / "cellsim.log"},
+          config);
+    }
+    CellController cell(config, profile, kb, sim ? sim->take_links() : hardware_links(config, jr3), out_dir_);
+    cell.start();
+    if (sim) (void)cell.supervisor("CALIBRATE");
+
+    console::ServerConfig server_config;
+    if (!socket_.empty()) {
+      server_config.socket_path = socket_;
+    } else if (!config.console.socket.empty()) {
+      server_config.socket_path = config.console.socket;
+    }
+    if (config.console.tcp_port != 0) {
+      server_config.tcp = console::TcpListenerConfig{"127.0.0.1", static_cast<std::uint16_t>(config.console.tcp_port), config.console.token};
+    }
+    std::unique_ptr<console::ConsoleServer> server;
+    console::JobRunner jobs([&server](std::string_view topic, std::string_view text) {
+      if (server) server->publish_event(topic, text);
+    });
+    ConsoleSession session;
+    session.config_dir = config_dir;
+    console::CommandRegistry registry;
+    register_console_commands(registry, cell, jobs, session);
+    server = std::make_unique<console::ConsoleServer>(server_config, std::move(registry));
+    cell.set_event_sink([&server](const std::string& line) { server->publish_event("fault", line); });
+    server->start();
+    std::cout << "rac: console on " << server->socket_path().string() << "; " << cell.status_line() << std::endl;
+    int sig = 0;
+    sigwait(&stop_signals, &sig);
+    std::cout << "rac: signal " << sig << ", stopping" << std::endl;
+    cell.set_event_sink({});
+    jobs.request_stop();
+    server->stop();
+    cell.stop();
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "rac: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+}  // namespace rac::cell

@@ -1,0 +1,25 @@
+#pragma once
+// `rac run [--config-dir DIR] [--clock real|sim] [--socket PATH]`: the daemon. It builds the
+// cell from config/rac.toml — the simulated cell when sensor.source = "sim", the JR3 card and
+// the serial lines otherwise — starts the loops and serves the operator console until SIGINT
+// or SIGTERM.
+#include <CLI/CLI.hpp>
+#include <string>
+
+namespace rac::cell {
+
+class RunCommand {
+ public:
+  void add_to(CLI::App& app);
+  [[nodiscard]] bool parsed() const { return sub_ != nullptr && sub_->parsed(); }
+  int run();
+
+ private:
+  CLI::App* sub_ = nullptr;
+  std::string config_dir_;
+  std::string clock_ = "real";
+  std::string socket_;
+  std::string out_dir_ = "rac-out/daemon";
+};
+
+}  // namespace rac::cell

@@ -1,0 +1,32 @@
+#include "rt/cell/campaign/simulated_cell.hpp"
+
+#include "rt/core/shared_memory.hpp"
+
+namespace rac::cell {
+
+SimulatedCell::SimulatedCell(const SimulatedCellOptions& o, const RacConfig& config) : config_(config) {
+  std::vector<std::string> args{"--config-dir", o.config_dir.string(),
+                                "--parts",      o.parts,
+                                "--seed",       std::to_string(o.seed),
+                                "--clock",      o.clock,
+                                "--baud",       std::to_string(config.alter.baud),
+                                "--period-ms",  std::to_string(config.alter.period_ms),
+                                "--jr3-shm",    rt::unique_shm_name("jr3")};
+  if (o.clock == "sim") {
+    args.push_back("--clock-shm");
+    args.push_back(rt::unique_shm_name("clock"));
+  }
+  process_ = std::make_unique<CellsimProcess>(own_bin_dir(), args, o.log_file);
+  if (o.clock == "sim") sim_clock_.emplace(rt::SimClock::open(process_->link("clock")));
+  jr3_ = jr3::open_sim_area(process_->link("jr3"));
+}
+
+CellLinks SimulatedCell::take_links() {
+  rt::Clock* clock = sim_clock_ ? static_cast<rt::Clock*>(&*sim_clock_) : &rt::real_clock();
+  return CellLinks{clock, jr3_.area,
+                   val::SerialLine::open({process_->link("alter"), config_.alter.baud}),
+                   val::SerialLine::open({process_->link("supervisor"), config_.supervisor.baud}),
+                   true};
+}
+
+}  // namespace rac::cell

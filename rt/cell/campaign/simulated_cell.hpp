@@ -1,0 +1,40 @@
+#pragma once
+// The links to a simulated cell: cellsim started as a child process, its lock-step clock
+// (or the real clock), its JR3 data area and both serial lines, ready for a CellController.
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "io/jr3/mapping.hpp"
+#include "rt/cell/campaign/cellsim_process.hpp"
+#include "rt/cell/config/rac_config.hpp"
+#include "rt/cell/controller/cell_controller.hpp"
+#include "rt/core/sim_clock.hpp"
+
+namespace rac::cell {
+
+struct SimulatedCellOptions {
+  std::filesystem::path config_dir;
+  std::string parts = "circular-chamfered";
+  std::uint64_t seed = 1;
+  std::string clock = "sim";  // sim | real
+  std::filesystem::path log_file;
+};
+
+class SimulatedCell {
+ public:
+  /// Starts cellsim and opens its links. @throw CellsimError, rt::SharedMemoryError
+  SimulatedCell(const SimulatedCellOptions& options, const RacConfig& config);
+  /// The links, once: the controller takes the serial lines.
+  CellLinks take_links();
+  void stop() { process_->stop(); }
+
+ private:
+  std::unique_ptr<CellsimProcess> process_;
+  std::optional<rt::SimClock> sim_clock_;
+  jr3::MappedArea jr3_;
+  const RacConfig& config_;
+};
+
+}  // namespace rac::cell
