@@ -8,11 +8,18 @@ add_library(rac_sim STATIC
   contact_model.cpp
   puma_motion.cpp
   sensor_physics.cpp
+  cell_config.cpp
+  simulated_cell.cpp
 )
 target_include_directories(rac_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(rac_sim PRIVATE RAC_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
-target_link_libraries(rac_sim PUBLIC rac_rt_core Eigen3::Eigen tomlplusplus::tomlplusplus
+target_link_libraries(rac_sim PUBLIC rac_rt_core rac_valsim rac_io_jr3 Eigen3::Eigen
+                      tomlplusplus::tomlplusplus
                       PRIVATE rac_warnings)
 
-add_executable(cellsim cellsim_main.cpp probe_command.cpp)
-target_link_libraries(cellsim PRIVATE rac_sim CLI11::CLI11 rac_warnings)
+# The PKB teaching procedure (needs the NNC's knowledge-base format).
+add_library(rac_sim_teach STATIC teach_command.cpp)
+target_link_libraries(rac_sim_teach PUBLIC rac_sim rac_nnc PRIVATE rac_warnings)
+
+add_executable(cellsim cellsim_main.cpp probe_command.cpp cell_process.cpp)
+target_link_libraries(cellsim PRIVATE rac_sim rac_sim_teach CLI11::CLI11 rac_warnings)

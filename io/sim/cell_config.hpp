@@ -1,0 +1,39 @@
+#pragma once
+// The simulated cell's physics settings: config/cell/cell.toml (optional; every key optional,
+// the defaults below are BRIEF's). Unknown keys and bad values are errors naming the key.
+//   [support] linear_lb_per_mm (15), angular_lbin_per_deg (30)
+//   [arm]     errors (true), leak_sign (1), backlash_mm (0.05), backlash_deg (0.02),
+//             repeatability_mm (0.2: 3 sigma of a PLACE/HOME), stretch (0.6: 0 folded, 1 at
+//             full reach, for the sensor's chatter noise)
+//   [sensor]  natural_hz (10), damping (0.22), move_kick_lb_per_mm (0.5), impact_min_lb (10),
+//             impact_max_lb (18), speed (3), noise_lb (0.005), powered_noise_lb (0.02),
+//             stretch_gain (1), drift_lb_per_day (0.5), drift_acceleration (1),
+//             load_weight_lb (1.2), load_com_mm (60), quantise (true)
+//   [cell]    start_height_mm (8: the tip's height above the top face after PLACE/HOME)
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+#include "io/sim/config_error.hpp"
+#include "io/sim/contact_model.hpp"
+#include "io/sim/puma_motion.hpp"
+#include "io/sim/sensor_physics.hpp"
+
+namespace rac::sim {
+
+struct CellConfig {
+  SupportStiffness support;
+  PumaErrorConfig arm;
+  double repeatability_mm = 0.2;
+  double stretch = 0.6;
+  SensorPhysicsConfig sensor;
+  double start_height_mm = 8.0;
+};
+
+/// Parses cell.toml text. @throw ConfigError
+CellConfig parse_cell_config(std::string_view text, const std::string& source);
+/// <config_dir>/cell/cell.toml, or the defaults when that file does not exist.
+/// @throw ConfigError when it exists but is wrong.
+CellConfig load_cell_config(const std::filesystem::path& config_dir);
+
+}  // namespace rac::sim

@@ -1,0 +1,186 @@
+#include "io/sim/cell_process.hpp"
+
+#include <poll.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <csignal>
+#include <iostream>
+#include <optional>
+#include <thread>
+
+#include "io/jr3/dsp_emulator.hpp"
+#include "io/jr3/mapping.hpp"
+#include "io/sim/cell_config.hpp"
+#include "io/sim/simulated_cell.hpp"
+#include "io/val/serial_line.hpp"
+#include "io/val/sim/fault_plan.hpp"
+#include "io/val/sim/val_simulator.hpp"
+#include "rt/core/shared_memory.hpp"
+#include "rt/core/sim_clock.hpp"
+
+namespace rac::sim {
+namespace {
+
+volatile std::sig_atomic_t g_stop = 0;
+void on_signal(int) { g_stop = 1; }
+
+constexpr rt::Nanos kSamplePeriod = rt::kNanosPerSecond / 8000;  // 125 µs
+
+// True once our standard input is at end of file (the parent is gone). Non-blocking.
+bool parent_gone() {
+  pollfd p{STDIN_FILENO, POLLIN, 0};
+  if (::poll(&p, 1, 0) <= 0) return false;
+  if ((p.revents & (POLLHUP | POLLERR | POLLNVAL)) != 0 && (p.revents & POLLIN) == 0) return true;
+  char buf[256];
+  return ::read(STDIN_FILENO, buf, sizeof buf) == 0;
+}
+
+bool should_stop(const val::ValSimulator& val) {
+  return g_stop != 0 || val.quit_requested();
+}
+
+jr3::Wrench to_raw(const Wrench6& w) {
+  jr3::Wrench r;
+  for (int k = 0; k < 6; ++k) r[k] = w[k];
+  return r;
+}
+
+void report_cycle(val::CycleResult r, const val::ValSimulator& val) {
+  const char* what = nullptr;
+  if (r == val::CycleResult::kAborted) what = "aborted";
+  if (r == val::CycleResult::kEnded) what = "NOALTER (program done)";
+  if (r == val::CycleResult::kLineBroken) what = "ALTER line closed";
+  if (what != nullptr) {
+    std::cerr << "cellsim: ALTER " << what << " at cycle " << val.stats().cycles << std::endl;
+  }
+}
+
+// Real time: VAL on this thread, the DSP on a sensor thread at 8 samples per millisecond.
+void run_real(val::ValSimulator& val, SimulatedCell& cell, jr3::DspEmulator& dsp) {
+  std::atomic<bool> running{true};
+  std::thread sensor([&] {
+    rt::Clock& clock = rt::real_clock();
+    rt::Nanos next = clock.now();
+    while (running.load(std::memory_order_relaxed)) {
+      next += 8 * kSamplePeriod;
+      if (!clock.sleep_until(next)) break;
+      for (int i = 0; i < 8; ++i) dsp.step(to_raw(cell.sample()));
+    }
+  });
+  int polls = 0;
+  while (!should_stop(val)) {
+    if (++polls % 4 == 0 && parent_gone()) break;
+    if (!val.alter_active()) {
+      val.service(20 * rt::kNanosPerMilli);
+      continue;
+    }
+    report_cycle(val.run_cycle(), val);
+  }
+  running = false;
+  sensor.join();
+}
+
+// Lock-step: one thread masters the simulated clock sample by sample.
+void run_lockstep(val::ValSimulator& val, SimulatedCell& cell, jr3::DspEmulator& dsp,
+                  rt::SimClock& clock, rt::Nanos period) {
+  rt::Nanos next_cycle = 0;
+  std::uint64_t tick = 0;
+  rt::Nanos real_next = rt::real_clock().now();
+  while (!should_stop(val)) {
+    const rt::Nanos now = clock.now();
+    if (val.alter_active()) {
+      if (now >= next_cycle) {
+        report_cycle(val.run_cycle(), val);
+        next_cycle = now + period;
+      }
+    } else {
+      next_cycle = now;  // the next session's first request goes out at once
+    }
+    if (tick % 8 == 0) {
+      val.service(0);
+      if (tick % 800 == 0 && parent_gone()) break;
+    }
+    ++tick;
+    if (clock.participants() == 0) {
+      // Nobody waits on simulated time: let it follow real time, a millisecond at a time.
+      if (tick % 8 == 0) {
+        real_next += 8 * kSamplePeriod;
+        (void)rt::real_clock().sleep_until(real_next);
+      }
+    } else {
+      real_next = rt::real_clock().now();
+      if (!clock.wait_until_quiescent(rt::kNanosPerSecond)) {
+        std::cerr << "cellsim: a simulated-clock participant is not waiting (1 s); going on"
+                  << std::endl;
+      }
+    }
+    dsp.step(to_raw(cell.sample()));
+    clock.advance_to(now + kSamplePeriod);
+  }
+  clock.shut_down();
+}
+
+}  // namespace
+
+int run_cell(const RunOptions& o) {
+  if (o.clock != "real" && o.clock != "sim") {
+    throw ConfigError("--clock must be \"real\" or \"sim\", not \"" + o.clock + "\"");
+  }
+  const bool lockstep = o.clock == "sim";
+  const CellConfig config = load_cell_config(o.config_dir);
+  SimulatedCell cell(o.config_dir, o.parts, config, o.seed);
+  cell.place(o.place[0], o.place[1], o.place[2]);
+
+  std::optional<rt::SimClock> sim_clock;
+  if (lockstep) {
+    sim_clock.emplace(
+        rt::SimClock::create(o.clock_shm.empty() ? rt::unique_shm_name("clock") : o.clock_shm));
+  }
+  rt::Clock& clock = lockstep ? static_cast<rt::Clock&>(*sim_clock) : rt::real_clock();
+
+  const std::string jr3_name = o.jr3_shm.empty() ? rt::unique_shm_name("jr3") : o.jr3_shm;
+  jr3::MappedArea area = jr3::create_sim_area(jr3_name);
+  jr3::DspConfig dsp_config;
+  dsp_config.noise_seed = static_cast<std::uint32_t>(o.seed * 7 + 5);
+  jr3::DspEmulator dsp(area.area, dsp_config);
+
+  val::PtyPair alter_pty;
+  val::PtyPair supervisor_pty;
+  val::ValSimConfig vc;
+  vc.alter.period = rt::from_millis(o.period_ms);
+  vc.alter.baud = o.baud;
+  vc.home = val::Pose{0.0, 0.0, config.start_height_mm, 0.0, 0.0, 0.0};
+  val::ValSimulator val(vc, alter_pty.take_master(), supervisor_pty.take_master(), clock,
+                        lockstep ? val::TimingMode::kLockStep : val::TimingMode::kRealTime);
+  val.set_arm(&cell);
+  val.set_command_hook([&cell, &val](std::string_view verb, std::string_view args) {
+    return cell.command(verb, args, val.alter_active());
+  });
+  for (const auto& spec : o.faults) val.add_fault(val::parse_fault(spec));
+  if (o.calibrated) (void)val.execute("CALIBRATE");
+
+  std::signal(SIGTERM, on_signal);
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGPIPE, SIG_IGN);
+  if (lockstep) std::cout << "clock=" << sim_clock->name() << "\n";
+  std::cout << "jr3=" << jr3_name << "\n"
+            << "alter=" << alter_pty.slave_path() << "\n"
+            << "supervisor=" << supervisor_pty.slave_path() << "\n"
+            << "parts=" << o.parts << "\n"
+            << vc.alter.describe() << "\n"
+            << "ready" << std::endl;
+
+  if (lockstep) {
+    run_lockstep(val, cell, dsp, *sim_clock, vc.alter.period);
+  } else {
+    run_real(val, cell, dsp);
+  }
+  std::cout << val.status_line() << std::endl;
+  if (cell.dropped_events() != 0) {
+    std::cerr << "cellsim: " << cell.dropped_events() << " sensor events dropped" << std::endl;
+  }
+  return 0;
+}
+
+}  // namespace rac::sim
