@@ -14,7 +14,7 @@ Eigen::VectorXd bits(std::initializer_list<double> v) {
   return out;
 }
 
-TEST(Art1, FirstPatternCommitsItsTemplate) {
+TEST(NncArt1, FirstPatternCommitsItsTemplate) {
   Art1 net(4, 4, 2.0);
   const auto r = net.train_one(bits({1, 1, 0, 0}), 0.5);
   EXPECT_EQ(r.status, Art1Status::kNewCategory);
@@ -22,7 +22,7 @@ TEST(Art1, FirstPatternCommitsItsTemplate) {
   EXPECT_EQ(Eigen::VectorXd(net.template_of(0)), bits({1, 1, 0, 0}));
 }
 
-TEST(Art1, SupersetResonatesAtLowVigilanceWithoutChangingTheTemplate) {
+TEST(NncArt1, SupersetResonatesAtLowVigilanceWithoutChangingTheTemplate) {
   Art1 net(4, 4, 2.0);
   (void)net.train_one(bits({1, 1, 0, 0}), 0.5);
   // I = 1110: T0 = 2·2/(1+2) = 1.33 > T_u = 2·3/(1+4) = 1.2; match 2/3 >= 0.5.
@@ -33,7 +33,7 @@ TEST(Art1, SupersetResonatesAtLowVigilanceWithoutChangingTheTemplate) {
   EXPECT_EQ(Eigen::VectorXd(net.template_of(0)), bits({1, 1, 0, 0}));
 }
 
-TEST(Art1, HighVigilanceResetsAndCommitsANewNode) {
+TEST(NncArt1, HighVigilanceResetsAndCommitsANewNode) {
   Art1 net(4, 4, 2.0);
   (void)net.train_one(bits({1, 1, 0, 0}), 0.7);
   const auto r = net.train_one(bits({1, 1, 1, 0}), 0.7);  // match 2/3 < 0.7
@@ -41,7 +41,7 @@ TEST(Art1, HighVigilanceResetsAndCommitsANewNode) {
   EXPECT_EQ(r.category, 1);
 }
 
-TEST(Art1, ChoiceFavoursTheTemplateWithTheBestWeightedOverlap) {
+TEST(NncArt1, ChoiceFavoursTheTemplateWithTheBestWeightedOverlap) {
   Art1 net(4, 4, 2.0);
   (void)net.train_one(bits({1, 1, 0, 0}), 0.7);
   (void)net.train_one(bits({1, 1, 1, 0}), 0.7);
@@ -53,14 +53,14 @@ TEST(Art1, ChoiceFavoursTheTemplateWithTheBestWeightedOverlap) {
   EXPECT_EQ(Eigen::VectorXd(net.template_of(1)), bits({0, 1, 1, 0}));  // z <- I ∩ z
 }
 
-TEST(Art1, DisjointPatternGoesToTheUncommittedNode) {
+TEST(NncArt1, DisjointPatternGoesToTheUncommittedNode) {
   Art1 net(4, 4, 2.0);
   (void)net.train_one(bits({1, 1, 0, 0}), 0.0);
   const auto r = net.train_one(bits({0, 0, 1, 1}), 0.0);  // T0 = 0 < T_u even at ρ = 0
   EXPECT_EQ(r.status, Art1Status::kNewCategory);
 }
 
-TEST(Art1, TiesGoToTheLowestIndex) {
+TEST(NncArt1, TiesGoToTheLowestIndex) {
   Art1 net(4, 4, 2.0);
   (void)net.train_one(bits({1, 0, 0, 0}), 1.0);
   (void)net.train_one(bits({0, 1, 0, 0}), 1.0);
@@ -68,7 +68,7 @@ TEST(Art1, TiesGoToTheLowestIndex) {
   EXPECT_EQ(r.category, 0);
 }
 
-TEST(Art1, CapacityFullAndBadInputsAreReported) {
+TEST(NncArt1, CapacityFullAndBadInputsAreReported) {
   Art1 net(4, 1, 2.0);
   (void)net.train_one(bits({1, 0, 0, 0}), 1.0);
   EXPECT_EQ(net.train_one(bits({0, 1, 0, 0}), 1.0).status, Art1Status::kCapacityFull);
@@ -77,7 +77,7 @@ TEST(Art1, CapacityFullAndBadInputsAreReported) {
   EXPECT_EQ(net.train_one(bits({1, 0}), 1.0).check.fault, InputFault::kWrongDimension);
 }
 
-TEST(Art1, RejectsParametersOutOfRange) {
+TEST(NncArt1, RejectsParametersOutOfRange) {
   EXPECT_THROW(Art1(4, 4, 1.0), ParameterError);
   EXPECT_THROW(Art1(0, 4, 2.0), ParameterError);
   EXPECT_THROW(validate_art1_vigilance(1.01), ParameterError);

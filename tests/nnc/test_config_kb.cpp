@@ -16,9 +16,9 @@ struct Shipped {
   std::size_t pairs;
 };
 
-class ConfigKb : public ::testing::TestWithParam<Shipped> {};
+class NncConfigKb : public ::testing::TestWithParam<Shipped> {};
 
-TEST_P(ConfigKb, LoadsEqualsTheDerivationAndIsRecalled) {
+TEST_P(NncConfigKb, LoadsEqualsTheDerivationAndIsRecalled) {
   const Shipped s = GetParam();
   const KnowledgeBase kb = load_knowledge_base(test::source_dir() / "config/kb" / s.file);
   EXPECT_EQ(kb.size(), s.pairs);
@@ -31,7 +31,7 @@ TEST_P(ConfigKb, LoadsEqualsTheDerivationAndIsRecalled) {
   }
 }
 
-TEST_P(ConfigKb, FullRetrainAndIncrementalTrainingBuildTheSameNetworkOnThePkb) {
+TEST_P(NncConfigKb, FullRetrainAndIncrementalTrainingBuildTheSameNetworkOnThePkb) {
   // On the derived PKBs every pair commits its own category in the first epoch, so the second
   // epoch of a full retrain changes nothing: both ways give bit-identical weights.
   const KnowledgeBase kb = derived_pkb(GetParam().kind);
@@ -50,12 +50,12 @@ TEST_P(ConfigKb, FullRetrainAndIncrementalTrainingBuildTheSameNetworkOnThePkb) {
 }
 
 INSTANTIATE_TEST_SUITE_P(
-    Files, ConfigKb,
+    Files, NncConfigKb,
     ::testing::Values(Shipped{"pkb_chamfered.csv", PkbKind::kChamfered, 12},
                       Shipped{"pkb_chamferless.csv", PkbKind::kChamferless, 16},
                       Shipped{"pkb_chamfer_prime.csv", PkbKind::kChamferPrime, 20}));
 
-TEST(ConfigKb, DerivedPrimitivesFollowTheSignConvention) {
+TEST(NncConfigKb, DerivedPrimitivesFollowTheSignConvention) {
   const KnowledgeBase kb = derived_pkb(PkbKind::kChamfered);
   const FtScaling s;
   for (const KbPair& pair : kb.pairs()) {

@@ -28,7 +28,7 @@ NncController make(const LearningProfile& p = small_profile(), PkbKind kind = Pk
 
 const Wrench kPressAndPush = wrench(3, 0, 3, 0, 0, 0);  // not a PKB pattern
 
-TEST(Controller, PredictsThePrimitiveMotions) {
+TEST(NncController, PredictsThePrimitiveMotions) {
   NncController nnc = make();
   EXPECT_EQ(nnc.predict(Wrench::Zero()).motion, Motion::kZMinus);
   EXPECT_EQ(nnc.predict(wrench(0, 0, 9, 0, 0, 0)).motion, Motion::kZPlus);
@@ -39,7 +39,7 @@ TEST(Controller, PredictsThePrimitiveMotions) {
   EXPECT_TRUE(nnc.last_rebuild().converged);
 }
 
-TEST(Controller, FlagsClampedAndInvalidWrenches) {
+TEST(NncController, FlagsClampedAndInvalidWrenches) {
   NncController nnc = make();
   const auto clamped = nnc.predict(wrench(40, 0, 0, 0, 0, 0));
   EXPECT_EQ(clamped.clamped_mask, 1);
@@ -50,7 +50,7 @@ TEST(Controller, FlagsClampedAndInvalidWrenches) {
   EXPECT_EQ(nnc.stats().no_predictions, 1u);
 }
 
-TEST(Controller, LearnsAGoodPairAndThenPredictsIt) {
+TEST(NncController, LearnsAGoodPairAndThenPredictsIt) {
   NncController nnc = make();
   nnc.begin_insertion(1, LearningState::kOn);
   ASSERT_NE(nnc.predict(kPressAndPush).motion, Motion::kYPlus);
@@ -70,7 +70,7 @@ TEST(Controller, LearnsAGoodPairAndThenPredictsIt) {
   EXPECT_EQ(nnc.stats().retrain.count, 1u);
 }
 
-TEST(Controller, RecallAndErrorDecisionsLearnNothing) {
+TEST(NncController, RecallAndErrorDecisionsLearnNothing) {
   NncController nnc = make();
   nnc.begin_insertion(1, LearningState::kOn);
   auto out = nnc.observe(kPressAndPush, Motion::kZPlus, Wrench::Zero(), false);  // Z axis
@@ -86,7 +86,7 @@ TEST(Controller, RecallAndErrorDecisionsLearnNothing) {
   EXPECT_EQ(nnc.stats().steps, 3u);
 }
 
-TEST(Controller, LearningStatesOffStopAndStart) {
+TEST(NncController, LearningStatesOffStopAndStart) {
   NncController nnc = make();
   nnc.begin_insertion(1, LearningState::kOn);
   (void)nnc.observe(kPressAndPush, Motion::kYPlus, Wrench::Zero(), false);
@@ -116,7 +116,7 @@ TEST(Controller, LearningStatesOffStopAndStart) {
   EXPECT_EQ(nnc.stats().total_new_patterns, 2u);
 }
 
-TEST(Controller, IncrementalModeTrainsOnlyTheNewPair) {
+TEST(NncController, IncrementalModeTrainsOnlyTheNewPair) {
   LearningProfile p = small_profile();
   p.retrain = RetrainMode::kIncremental;
   NncController nnc = make(p);
@@ -128,7 +128,7 @@ TEST(Controller, IncrementalModeTrainsOnlyTheNewPair) {
   EXPECT_EQ(nnc.last_rebuild().pairs, 12);  // no rebuild happened
 }
 
-TEST(Controller, FullKnowledgeBaseSkipsTheLearning) {
+TEST(NncController, FullKnowledgeBaseSkipsTheLearning) {
   LearningProfile p = small_profile();
   p.kb_capacity = 12;
   NncController nnc = make(p);
@@ -137,7 +137,7 @@ TEST(Controller, FullKnowledgeBaseSkipsTheLearning) {
   EXPECT_FALSE(out.learnt);
 }
 
-TEST(Controller, RejectsAKnowledgeBaseLargerThanItsCapacityAndBadProfiles) {
+TEST(NncController, RejectsAKnowledgeBaseLargerThanItsCapacityAndBadProfiles) {
   LearningProfile p = small_profile();
   p.kb_capacity = 11;
   EXPECT_THROW(make(p), ParameterError);
@@ -146,7 +146,7 @@ TEST(Controller, RejectsAKnowledgeBaseLargerThanItsCapacityAndBadProfiles) {
   EXPECT_THROW(make(p), ParameterError);
 }
 
-TEST(Controller, RecordsTimingOfPredictAndRetrain) {
+TEST(NncController, RecordsTimingOfPredictAndRetrain) {
   NncController nnc = make();
   nnc.begin_insertion(1, LearningState::kOn);
   for (int i = 0; i < 5; ++i) (void)nnc.predict(Wrench::Zero());
@@ -158,7 +158,7 @@ TEST(Controller, RecordsTimingOfPredictAndRetrain) {
   EXPECT_EQ(nnc.stats().processing_ns, nnc.stats().predict.total_ns + nnc.stats().retrain.total_ns);
 }
 
-TEST(ControllerNoAlloc, BeginPredictObserveAndRebuildAllocateNothing) {
+TEST(NncControllerNoAlloc, BeginPredictObserveAndRebuildAllocateNothing) {
   NncController nnc = make(small_profile(), PkbKind::kChamferPrime);
   std::uint64_t allocations = 0;
   int learnt = 0;
@@ -178,7 +178,7 @@ TEST(ControllerNoAlloc, BeginPredictObserveAndRebuildAllocateNothing) {
   EXPECT_EQ(allocations, 0u);
 }
 
-TEST(ControllerNoAlloc, NetworkTrainAndPredictAllocateNothingOnceBuilt) {
+TEST(NncControllerNoAlloc, NetworkTrainAndPredictAllocateNothingOnceBuilt) {
   FuzzyArtmap net(6, 12, 256, 12, FamParams{});
   Pattern a = Pattern::Constant(0.5);
   Eigen::VectorXd b = Eigen::VectorXd::Zero(12);

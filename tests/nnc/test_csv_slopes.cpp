@@ -17,7 +17,7 @@ std::string error_of(void (*f)(const std::string&), const std::string& text) {
   return "";
 }
 
-TEST(Csv, SkipsCommentsAndEmptyLinesAndKeepsLineNumbers) {
+TEST(NncCsv, SkipsCommentsAndEmptyLinesAndKeepsLineNumbers) {
   const CsvTable t = read_csv("# c\n1, 0 ,1\n\n  \n0,1,1\r\n", "f.csv");
   ASSERT_EQ(t.rows.size(), 2u);
   EXPECT_EQ(t.rows[0].line, 2u);
@@ -29,7 +29,7 @@ TEST(Csv, SkipsCommentsAndEmptyLinesAndKeepsLineNumbers) {
   EXPECT_EQ(bits(1, 1), 1.0);
 }
 
-TEST(Csv, BinaryRowsRejectOtherValuesUnevenRowsAndEmptyPatterns) {
+TEST(NncCsv, BinaryRowsRejectOtherValuesUnevenRowsAndEmptyPatterns) {
   auto binary = [](const std::string& s) { (void)parse_binary_rows(read_csv(s, "f.csv")); };
   EXPECT_EQ(error_of(binary, "1,0\n1,2\n"), "f.csv:2: field 2 is '2', expected 0 or 1");
   EXPECT_EQ(error_of(binary, "1,0\n1,0,1\n"), "f.csv:2: row has 3 fields, expected 2 like line 1");
@@ -40,7 +40,7 @@ TEST(Csv, BinaryRowsRejectOtherValuesUnevenRowsAndEmptyPatterns) {
   EXPECT_EQ(error_of(binary, std::string("1,0\n1\0,0\n", 9)), "f.csv:2: NUL byte in a text file");
 }
 
-TEST(Csv, LabelledRowsKeepLabelsVerbatimAndCheckTheUnitInterval) {
+TEST(NncCsv, LabelledRowsKeepLabelsVerbatimAndCheckTheUnitInterval) {
   const LabelledRows rows = parse_labelled_rows(read_csv("0,1.0,X+\n0.25,0.5,Rz-\n", "f.csv"));
   EXPECT_EQ(rows.inputs.rows(), 2);
   EXPECT_EQ(rows.labels, (std::vector<std::string>{"X+", "Rz-"}));
@@ -53,7 +53,7 @@ TEST(Csv, LabelledRowsKeepLabelsVerbatimAndCheckTheUnitInterval) {
             "f.csv:2: row has 3 fields, expected 2 (1 inputs and a label)");
 }
 
-TEST(Slopes, EncodesSlopeAndSidePerAxis) {
+TEST(NncSlopes, EncodesSlopeAndSidePerAxis) {
   const CsvTable t = read_csv("step,mx,my,mz\n1,2,0,-3\n2,4,0,-3\n3,3,0.05,-1\n", "t.csv");
   SlopeEncoderConfig c;
   c.flat_deg = 10;
@@ -71,7 +71,7 @@ TEST(Slopes, EncodesSlopeAndSidePerAxis) {
   EXPECT_EQ(bits[2], third);
 }
 
-TEST(Slopes, MomentPerStepSetsWhatCountsAsFlat) {
+TEST(NncSlopes, MomentPerStepSetsWhatCountsAsFlat) {
   const CsvTable t = read_csv("1,0,0,0\n2,1,0,0\n", "t.csv");
   SlopeEncoderConfig c;
   c.flat_deg = 30;
@@ -81,7 +81,7 @@ TEST(Slopes, MomentPerStepSetsWhatCountsAsFlat) {
   EXPECT_EQ(encode_slopes(parse_trace(t), c)[1][2], 1);
 }
 
-TEST(Slopes, BadTracesAreRefusedWithTheirLine) {
+TEST(NncSlopes, BadTracesAreRefusedWithTheirLine) {
   auto trace = [](const std::string& s) { (void)parse_trace(read_csv(s, "t.csv")); };
   EXPECT_EQ(error_of(trace, "1,0,0,0\n1,0,0,0\n"),
             "t.csv:2: step 1 does not increase (previous row has 1)");

@@ -19,7 +19,7 @@ Eigen::VectorXd coded(double x0, double x1) {
   return out;
 }
 
-TEST(FuzzyArt, ComplementCodingAppendsOneMinusX) {
+TEST(NncFuzzyArt, ComplementCodingAppendsOneMinusX) {
   const Eigen::VectorXd i = coded(0.2, 0.6);
   EXPECT_DOUBLE_EQ(i[0], 0.2);
   EXPECT_DOUBLE_EQ(i[1], 0.6);
@@ -28,12 +28,12 @@ TEST(FuzzyArt, ComplementCodingAppendsOneMinusX) {
   EXPECT_DOUBLE_EQ(i.sum(), 2.0);  // |I| = M
 }
 
-TEST(FuzzyArt, UncommittedChoiceIsMOverAlphaPlusTwoM) {
+TEST(NncFuzzyArt, UncommittedChoiceIsMOverAlphaPlusTwoM) {
   const FuzzyArt art(2, 4, 0.5, 1.0);
   EXPECT_DOUBLE_EQ(art.uncommitted_choice(), 2.0 / 4.5);
 }
 
-TEST(FuzzyArt, FirstInputCommitsANodeThatCopiesIt) {
+TEST(NncFuzzyArt, FirstInputCommitsANodeThatCopiesIt) {
   FuzzyArt art(2, 4, 0.5, 0.3);  // β < 1 still commits fast: w = I
   const Eigen::VectorXd i = coded(0.2, 0.6);
   const auto out = art.present(i, 0.9);
@@ -44,7 +44,7 @@ TEST(FuzzyArt, FirstInputCommitsANodeThatCopiesIt) {
   EXPECT_DOUBLE_EQ(art.weight_norm(0), 2.0);
 }
 
-TEST(FuzzyArt, ChoiceAndMatchFollowThePaper) {
+TEST(NncFuzzyArt, ChoiceAndMatchFollowThePaper) {
   FuzzyArt art(2, 4, 0.5, 1.0);
   const Eigen::VectorXd first = coded(0.2, 0.6);
   (void)art.present(first, 0.0);
@@ -55,7 +55,7 @@ TEST(FuzzyArt, ChoiceAndMatchFollowThePaper) {
   EXPECT_EQ(art.next_choice(), 0);  // 0.68 beats T_u = 0.444
 }
 
-TEST(FuzzyArt, FastLearningTakesTheFuzzyAnd) {
+TEST(NncFuzzyArt, FastLearningTakesTheFuzzyAnd) {
   FuzzyArt art(2, 4, 0.5, 1.0);
   const Eigen::VectorXd first = coded(0.2, 0.6);
   (void)art.present(first, 0.0);
@@ -70,7 +70,7 @@ TEST(FuzzyArt, FastLearningTakesTheFuzzyAnd) {
   EXPECT_DOUBLE_EQ(art.weight_norm(0), 1.7);
 }
 
-TEST(FuzzyArt, SlowRecodeMixesOldAndNewWeights) {
+TEST(NncFuzzyArt, SlowRecodeMixesOldAndNewWeights) {
   FuzzyArt art(2, 4, 0.5, 0.5);
   const Eigen::VectorXd first = coded(0.2, 0.6);
   (void)art.present(first, 0.0);
@@ -82,7 +82,7 @@ TEST(FuzzyArt, SlowRecodeMixesOldAndNewWeights) {
   EXPECT_NEAR(art.weight_norm(0), 1.85, 1e-12);
 }
 
-TEST(FuzzyArt, VigilanceFailureResetsAndCommitsANewNode) {
+TEST(NncFuzzyArt, VigilanceFailureResetsAndCommitsANewNode) {
   FuzzyArt art(2, 4, 0.5, 1.0);
   const Eigen::VectorXd first = coded(0.2, 0.6);
   (void)art.present(first, 0.0);
@@ -93,7 +93,7 @@ TEST(FuzzyArt, VigilanceFailureResetsAndCommitsANewNode) {
   EXPECT_EQ(Eigen::VectorXd(art.weights(0)), first);  // untouched
 }
 
-TEST(FuzzyArt, TiesGoToTheLowestIndex) {
+TEST(NncFuzzyArt, TiesGoToTheLowestIndex) {
   FuzzyArt art(2, 4, 0.5, 1.0);
   const Eigen::VectorXd left = coded(0.2, 0.5);
   const Eigen::VectorXd right = coded(0.8, 0.5);
@@ -108,7 +108,7 @@ TEST(FuzzyArt, TiesGoToTheLowestIndex) {
   EXPECT_EQ(art.next_choice(), 1);
 }
 
-TEST(FuzzyArt, UncommittedNodeCanWinBeforeEveryCommittedNodeIsReset) {
+TEST(NncFuzzyArt, UncommittedNodeCanWinBeforeEveryCommittedNodeIsReset) {
   FuzzyArt art(2, 4, 0.5, 1.0);
   const Eigen::VectorXd first = coded(0.2, 0.6);
   (void)art.present(first, 0.0);
@@ -121,7 +121,7 @@ TEST(FuzzyArt, UncommittedNodeCanWinBeforeEveryCommittedNodeIsReset) {
   EXPECT_EQ(out.node, 1);
 }
 
-TEST(FuzzyArt, LongSearchesVisitNodesInStrictChoiceOrder) {
+TEST(NncFuzzyArt, LongSearchesVisitNodesInStrictChoiceOrder) {
   // 40 committed nodes; walking the whole search (reset after reset, through the heap) must
   // give exactly the order of a sort by (T_j descending, index ascending), with the
   // uncommitted node where T_u first beats the rest.
@@ -151,7 +151,7 @@ TEST(FuzzyArt, LongSearchesVisitNodesInStrictChoiceOrder) {
   EXPECT_GT(visited, 10);  // the heap, not only the first linear scan, was exercised
 }
 
-TEST(FuzzyArt, BestMatchIsTheHighestChoiceMeetingVigilance) {
+TEST(NncFuzzyArt, BestMatchIsTheHighestChoiceMeetingVigilance) {
   FuzzyArt art(2, 4, 0.5, 1.0);
   const Eigen::VectorXd first = coded(0.2, 0.6);
   const Eigen::VectorXd second = coded(0.9, 0.1);
@@ -163,7 +163,7 @@ TEST(FuzzyArt, BestMatchIsTheHighestChoiceMeetingVigilance) {
   EXPECT_EQ(art.best_match(probe, 0.86), FuzzyArt::kNone);
 }
 
-TEST(FuzzyArt, FullModuleReportsNoNode) {
+TEST(NncFuzzyArt, FullModuleReportsNoNode) {
   FuzzyArt art(2, 1, 0.5, 1.0);
   const Eigen::VectorXd first = coded(0.2, 0.6);
   (void)art.present(first, 1.0);
@@ -173,7 +173,7 @@ TEST(FuzzyArt, FullModuleReportsNoNode) {
   EXPECT_EQ(art.committed(), 1);
 }
 
-TEST(FuzzyArt, RejectsParametersOutOfRange) {
+TEST(NncFuzzyArt, RejectsParametersOutOfRange) {
   EXPECT_THROW(FuzzyArt(0, 4, 0.5, 1.0), ParameterError);
   EXPECT_THROW(FuzzyArt(2, 0, 0.5, 1.0), ParameterError);
   EXPECT_THROW(FuzzyArt(2, 4, 0.0, 1.0), ParameterError);

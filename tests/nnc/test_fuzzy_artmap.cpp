@@ -19,7 +19,7 @@ Eigen::VectorXd label(int k) {
 
 FamParams cell_params() { return FamParams{}; }  // α 0.001, β 1, ρ̄_a 0.2, ρ_ab 0.7, ρ_b 0.9
 
-TEST(FuzzyArtmap, MismatchRaisesVigilanceAndCommitsANewCategory) {
+TEST(NncFuzzyArtmap, MismatchRaisesVigilanceAndCommitsANewCategory) {
   FuzzyArtmap net(1, 2, 8, 2, cell_params());
   const auto first = net.train_one(value(0.2), label(0));
   EXPECT_EQ(first.status, TrainStatus::kNewCategory);
@@ -34,7 +34,7 @@ TEST(FuzzyArtmap, MismatchRaisesVigilanceAndCommitsANewCategory) {
   EXPECT_EQ(net.label_of(1), 1);
 }
 
-TEST(FuzzyArtmap, MatchTrackingSkipsNodesBelowTheRaisedVigilance) {
+TEST(NncFuzzyArtmap, MatchTrackingSkipsNodesBelowTheRaisedVigilance) {
   FuzzyArtmap net(1, 2, 8, 2, cell_params());
   (void)net.train_one(value(0.2), label(0));
   (void)net.train_one(value(0.4), label(1));
@@ -46,7 +46,7 @@ TEST(FuzzyArtmap, MatchTrackingSkipsNodesBelowTheRaisedVigilance) {
   EXPECT_EQ(r.mismatches, 1);
 }
 
-TEST(FuzzyArtmap, VigilanceReturnsToTheBaselineForEveryNewInput) {
+TEST(NncFuzzyArtmap, VigilanceReturnsToTheBaselineForEveryNewInput) {
   FuzzyArtmap net(1, 2, 8, 2, cell_params());
   (void)net.train_one(value(0.2), label(0));
   (void)net.train_one(value(0.4), label(1));
@@ -60,7 +60,7 @@ TEST(FuzzyArtmap, VigilanceReturnsToTheBaselineForEveryNewInput) {
   EXPECT_DOUBLE_EQ(net.art_a().weights(0)[1], 0.8);
 }
 
-TEST(FuzzyArtmap, VigilanceAboveOneShutsTheSearchDown) {
+TEST(NncFuzzyArtmap, VigilanceAboveOneShutsTheSearchDown) {
   FuzzyArtmap net(1, 2, 8, 2, cell_params());
   (void)net.train_one(value(0.2), label(0));
   const auto r = net.train_one(value(0.2), label(1));  // match 1 -> ρ_a = 1.001 > 1
@@ -70,7 +70,7 @@ TEST(FuzzyArtmap, VigilanceAboveOneShutsTheSearchDown) {
   EXPECT_EQ(net.predict(value(0.2)).category_b, 0);  // the old knowledge stands
 }
 
-TEST(FuzzyArtmap, ZeroEpsilonLetsAnEqualMatchCommitADuplicate) {
+TEST(NncFuzzyArtmap, ZeroEpsilonLetsAnEqualMatchCommitADuplicate) {
   FamParams p = cell_params();
   p.epsilon = 0.0;
   FuzzyArtmap net(1, 2, 8, 2, p);
@@ -79,7 +79,7 @@ TEST(FuzzyArtmap, ZeroEpsilonLetsAnEqualMatchCommitADuplicate) {
   EXPECT_EQ(r.status, TrainStatus::kNewCategory);
 }
 
-TEST(FuzzyArtmap, PredictionTakesTheHighestChoiceAndLowestIndexOnTies) {
+TEST(NncFuzzyArtmap, PredictionTakesTheHighestChoiceAndLowestIndexOnTies) {
   FuzzyArtmap net(1, 2, 8, 2, cell_params());
   (void)net.train_one(value(0.2), label(0));
   (void)net.train_one(value(0.4), label(1));
@@ -92,7 +92,7 @@ TEST(FuzzyArtmap, PredictionTakesTheHighestChoiceAndLowestIndexOnTies) {
   EXPECT_EQ(nearer.category_b, 1);
 }
 
-TEST(FuzzyArtmap, NoPredictionWhenNoCategoryMeetsTheBaseline) {
+TEST(NncFuzzyArtmap, NoPredictionWhenNoCategoryMeetsTheBaseline) {
   FamParams p = cell_params();
   p.rho_a = 0.9;
   FuzzyArtmap net(1, 2, 8, 2, p);
@@ -104,7 +104,7 @@ TEST(FuzzyArtmap, NoPredictionWhenNoCategoryMeetsTheBaseline) {
   EXPECT_EQ(net.predict(value(0.05)).status, PredictStatus::kPredicted);  // match 0.95
 }
 
-TEST(FuzzyArtmap, ZeroMapVigilanceEmptiesAConflictingMap) {
+TEST(NncFuzzyArtmap, ZeroMapVigilanceEmptiesAConflictingMap) {
   FamParams p = cell_params();
   p.rho_ab = 0.0;
   FuzzyArtmap net(1, 2, 8, 2, p);
@@ -118,7 +118,7 @@ TEST(FuzzyArtmap, ZeroMapVigilanceEmptiesAConflictingMap) {
   EXPECT_EQ(none.category_a, 0);
 }
 
-TEST(FuzzyArtmap, EachMotionLikeOneHotLabelGetsItsOwnArtBCategory) {
+TEST(NncFuzzyArtmap, EachMotionLikeOneHotLabelGetsItsOwnArtBCategory) {
   // 12 labels one-hot, complement coded: two labels match at 10/12 < ρ_b = 0.9.
   FuzzyArtmap net(1, 12, 32, 12, cell_params());
   for (int k = 0; k < 12; ++k) {
@@ -129,21 +129,21 @@ TEST(FuzzyArtmap, EachMotionLikeOneHotLabelGetsItsOwnArtBCategory) {
   EXPECT_EQ(net.art_b().committed(), 12);
 }
 
-TEST(FuzzyArtmap, RepeatingAKnownPairIsStable) {
+TEST(NncFuzzyArtmap, RepeatingAKnownPairIsStable) {
   FuzzyArtmap net(1, 2, 8, 2, cell_params());
   (void)net.train_one(value(0.2), label(0));
   const auto again = net.train_one(value(0.2), label(0));
   EXPECT_TRUE(again.stable());
 }
 
-TEST(FuzzyArtmap, CapacityFullIsReportedNotLearnt) {
+TEST(NncFuzzyArtmap, CapacityFullIsReportedNotLearnt) {
   FuzzyArtmap net(1, 2, 1, 2, cell_params());
   (void)net.train_one(value(0.2), label(0));
   const auto r = net.train_one(value(0.9), label(1));
   EXPECT_EQ(r.status, TrainStatus::kCapacityFull);
 }
 
-TEST(FuzzyArtmap, RejectsBadInputsWithoutClampingOrLearning) {
+TEST(NncFuzzyArtmap, RejectsBadInputsWithoutClampingOrLearning) {
   FuzzyArtmap net(2, 2, 8, 2, cell_params());
   Eigen::VectorXd a(2);
   a << 0.5, 1.2;
@@ -164,7 +164,7 @@ TEST(FuzzyArtmap, RejectsBadInputsWithoutClampingOrLearning) {
   EXPECT_THROW(throw_if_bad(r.check, "test"), InputError);
 }
 
-TEST(FuzzyArtmap, ParametersAcceptTheirClosedRangesAndRejectTheRest) {
+TEST(NncFuzzyArtmap, ParametersAcceptTheirClosedRangesAndRejectTheRest) {
   FamParams p;
   p.rho_a = 0.0;
   p.rho_ab = 1.0;
@@ -193,7 +193,7 @@ TEST(FuzzyArtmap, ParametersAcceptTheirClosedRangesAndRejectTheRest) {
   EXPECT_THROW(validate(q), ParameterError);
 }
 
-TEST(FuzzyArtmap, SecondEpochRepairsWhatOnePassLeavesWrong) {
+TEST(NncFuzzyArtmap, SecondEpochRepairsWhatOnePassLeavesWrong) {
   // Pairs (0,B) (0.1,A) (0.5,A) (0.2,B), B = label 1. One pass (incremental training): the
   // A box grows to [0.1, 0.5] and the B box to [0, 0.2], so 0.1 now chooses the B box
   // (T = 0.8/0.801 > 0.6/0.601) and is mispredicted. The second epoch of a full retrain
@@ -220,7 +220,7 @@ TEST(FuzzyArtmap, SecondEpochRepairsWhatOnePassLeavesWrong) {
   }
 }
 
-TEST(FuzzyArtmap, ClearForgetsEverything) {
+TEST(NncFuzzyArtmap, ClearForgetsEverything) {
   FuzzyArtmap net(1, 2, 8, 2, cell_params());
   (void)net.train_one(value(0.2), label(0));
   net.clear();

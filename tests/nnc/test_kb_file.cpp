@@ -50,7 +50,7 @@ std::string error_of(const std::string& text) {
   return "";
 }
 
-TEST(KbFile, RoundTripKeepsEveryBitOfEveryPair) {
+TEST(NncKbFile, RoundTripKeepsEveryBitOfEveryPair) {
   const KnowledgeBase kb = sample_kb();
   const KnowledgeBase back = parse_knowledge_base(format_knowledge_base(kb, "a header"), "x");
   EXPECT_TRUE(back == kb);
@@ -60,7 +60,7 @@ TEST(KbFile, RoundTripKeepsEveryBitOfEveryPair) {
   EXPECT_EQ(back.pairs().back().step, 23u);
 }
 
-TEST(KbFile, SaveThenLoadThroughTheFileSystemLeavesNoTemporaryFile) {
+TEST(NncKbFile, SaveThenLoadThroughTheFileSystemLeavesNoTemporaryFile) {
   const test::TempDir dir;
   const auto path = dir / "ekb.csv";
   save_knowledge_base(sample_kb(), path, "line one\nline two");
@@ -72,7 +72,7 @@ TEST(KbFile, SaveThenLoadThroughTheFileSystemLeavesNoTemporaryFile) {
   EXPECT_EQ(entries, 1);
 }
 
-TEST(KbFile, SavingIntoAMissingDirectoryFailsAndNamesThePath) {
+TEST(NncKbFile, SavingIntoAMissingDirectoryFailsAndNamesThePath) {
   const test::TempDir dir;
   try {
     save_knowledge_base(sample_kb(), dir / "missing/ekb.csv");
@@ -82,7 +82,7 @@ TEST(KbFile, SavingIntoAMissingDirectoryFailsAndNamesThePath) {
   }
 }
 
-TEST(KbFile, FailedLoadLeavesTheLoadedKnowledgeAsItWas) {
+TEST(NncKbFile, FailedLoadLeavesTheLoadedKnowledgeAsItWas) {
   const test::TempDir dir;
   std::ofstream(dir / "broken.csv") << "format,rac-kb,1\n";
   KnowledgeBase held = sample_kb();
@@ -94,13 +94,13 @@ TEST(KbFile, FailedLoadLeavesTheLoadedKnowledgeAsItWas) {
   EXPECT_TRUE(held == sample_kb());
 }
 
-TEST(KbFile, CommentsAndBlankLinesMayBeEditedFreely) {
+TEST(NncKbFile, CommentsAndBlankLinesMayBeEditedFreely) {
   std::string text = format_knowledge_base(sample_kb(), "original header");
   text = replace(text, "# original header", "# edited by hand\n\n   # indented comment\r");
   EXPECT_EQ(error_of(text), "");
 }
 
-TEST(KbFile, MissingFileIsLineZero) {
+TEST(NncKbFile, MissingFileIsLineZero) {
   try {
     (void)load_knowledge_base("/nonexistent/dir/kb.csv");
     FAIL();
@@ -203,9 +203,9 @@ const Corruption kCorruptions[] = {
 
 void PrintTo(const Corruption& c, std::ostream* os) { *os << c.name; }
 
-class KbCorruption : public ::testing::TestWithParam<Corruption> {};
+class NncKbCorruption : public ::testing::TestWithParam<Corruption> {};
 
-TEST_P(KbCorruption, FailsWithFileLineAndReason) {
+TEST_P(NncKbCorruption, FailsWithFileLineAndReason) {
   const Corruption& c = GetParam();
   std::string text = c.damage(kb_text());
   if (c.fix_checksum) text = with_fixed_checksum(text);
@@ -218,7 +218,7 @@ TEST_P(KbCorruption, FailsWithFileLineAndReason) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(EveryCase, KbCorruption, ::testing::ValuesIn(kCorruptions),
+INSTANTIATE_TEST_SUITE_P(EveryCase, NncKbCorruption, ::testing::ValuesIn(kCorruptions),
                          [](const auto& info) {
                            std::string n = info.param.name;
                            for (char& ch : n)
@@ -226,7 +226,7 @@ INSTANTIATE_TEST_SUITE_P(EveryCase, KbCorruption, ::testing::ValuesIn(kCorruptio
                            return n;
                          });
 
-TEST(KbFile, TooManyPairsForTheCapacityIsAnError) {
+TEST(NncKbFile, TooManyPairsForTheCapacityIsAnError) {
   try {
     (void)parse_knowledge_base(kb_text(), "kb.csv", 5);
     FAIL();

@@ -10,7 +10,7 @@
 namespace rac::nnc {
 namespace {
 
-TEST(Motion, NamesParseBackAndUnknownNamesAreRefused) {
+TEST(NncMotion, NamesParseBackAndUnknownNamesAreRefused) {
   for (const Motion m : kAllMotions) EXPECT_EQ(parse_motion(to_string(m)), m);
   EXPECT_EQ(to_string(Motion::kRzMinus), "Rz-");
   EXPECT_EQ(to_string(Motion::kXPlus), "X+");
@@ -19,7 +19,7 @@ TEST(Motion, NamesParseBackAndUnknownNamesAreRefused) {
   EXPECT_FALSE(parse_motion(""));
 }
 
-TEST(Motion, AxisSignAndOpposite) {
+TEST(NncMotion, AxisSignAndOpposite) {
   EXPECT_EQ(axis_of(Motion::kYMinus), 1);
   EXPECT_EQ(sign_of(Motion::kYMinus), -1);
   EXPECT_EQ(axis_of(Motion::kRzPlus), 5);
@@ -33,7 +33,7 @@ TEST(Motion, AxisSignAndOpposite) {
   EXPECT_FALSE(is_linear(Motion::kRxPlus));
 }
 
-TEST(Motion, IncrementsAreSixVectorsInMillimetresAndDegrees) {
+TEST(NncMotion, IncrementsAreSixVectorsInMillimetresAndDegrees) {
   const MotionIncrements sizes;  // 0.4 mm, 0.2 deg
   const auto x = increment_of(Motion::kXMinus, sizes);
   EXPECT_DOUBLE_EQ(x[0], -0.4);
@@ -45,7 +45,7 @@ TEST(Motion, IncrementsAreSixVectorsInMillimetresAndDegrees) {
   EXPECT_THROW(validate(MotionIncrements{0.4, -1.0}), ParameterError);
 }
 
-TEST(FtScaling, ZeroIsHalfAndFullScaleIsTheEnds) {
+TEST(NncFtScaling, ZeroIsHalfAndFullScaleIsTheEnds) {
   const FtScaling s;
   Wrench w;
   w << 0, 15, -15, 7.5, -7.5, 3;
@@ -61,7 +61,7 @@ TEST(FtScaling, ZeroIsHalfAndFullScaleIsTheEnds) {
   EXPECT_TRUE(s.unscale(p.values).isApprox(w));
 }
 
-TEST(FtScaling, BeyondFullScaleIsClampedAndFlaggedPerAxis) {
+TEST(NncFtScaling, BeyondFullScaleIsClampedAndFlaggedPerAxis) {
   FtScaling s;
   s.full_scale[3] = 30.0;  // configurable per axis
   Wrench w;
@@ -73,13 +73,13 @@ TEST(FtScaling, BeyondFullScaleIsClampedAndFlaggedPerAxis) {
   EXPECT_DOUBLE_EQ(p.values[3], 0.5 + 20.0 / 60.0);
 }
 
-TEST(FtScaling, NonFiniteReadingsAreFlaggedNotScaled) {
+TEST(NncFtScaling, NonFiniteReadingsAreFlaggedNotScaled) {
   Wrench w = Wrench::Zero();
   w[4] = std::numeric_limits<double>::infinity();
   EXPECT_FALSE(FtScaling{}.scale(w).finite);
 }
 
-TEST(FtScaling, FullScaleMustBePositive) {
+TEST(NncFtScaling, FullScaleMustBePositive) {
   FtScaling s;
   s.full_scale[5] = 0.0;
   EXPECT_THROW(validate(s), ParameterError);

@@ -37,9 +37,9 @@ Eigen::Index label_of_column(const Eigen::MatrixXd& b, Eigen::Index r) {
   return k;
 }
 
-class FamProperty : public ::testing::TestWithParam<unsigned> {};
+class NncFamProperty : public ::testing::TestWithParam<unsigned> {};
 
-TEST_P(FamProperty, TrainedToConvergencePredictsEveryTrainingRow) {
+TEST_P(NncFamProperty, TrainedToConvergencePredictsEveryTrainingRow) {
   const DataSet d = quadrant_set(GetParam(), 150);
   FamParams p;  // β = 1
   FuzzyArtmap net(4, 4, 150 * 60, 4, p);
@@ -58,7 +58,7 @@ TEST_P(FamProperty, TrainedToConvergencePredictsEveryTrainingRow) {
   }
 }
 
-TEST_P(FamProperty, WeightsNeverIncrease) {
+TEST_P(NncFamProperty, WeightsNeverIncrease) {
   const DataSet d = quadrant_set(GetParam(), 120);
   FamParams p;
   p.beta = 0.4;  // slow recode makes the updates partial
@@ -78,7 +78,7 @@ TEST_P(FamProperty, WeightsNeverIncrease) {
   }
 }
 
-TEST_P(FamProperty, FastLearningBoxesContainEveryInputTheyCoded) {
+TEST_P(NncFamProperty, FastLearningBoxesContainEveryInputTheyCoded) {
   const DataSet d = quadrant_set(GetParam(), 150);
   FuzzyArtmap net(4, 4, 150 * 2, 4, FamParams{});
   std::vector<std::pair<Eigen::Index, Eigen::Index>> coded;  // (node, row)
@@ -98,7 +98,7 @@ TEST_P(FamProperty, FastLearningBoxesContainEveryInputTheyCoded) {
   }
 }
 
-TEST_P(FamProperty, SameInputsOrderAndParametersGiveTheSameBytes) {
+TEST_P(NncFamProperty, SameInputsOrderAndParametersGiveTheSameBytes) {
   const DataSet d = quadrant_set(GetParam(), 100);
   FamParams p;
   p.beta = 0.7;
@@ -120,7 +120,7 @@ TEST_P(FamProperty, SameInputsOrderAndParametersGiveTheSameBytes) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Seeds, FamProperty, ::testing::Values(1u, 7u, 2026u));
+INSTANTIATE_TEST_SUITE_P(Seeds, NncFamProperty, ::testing::Values(1u, 7u, 2026u));
 
 }  // namespace
 }  // namespace rac::nnc

@@ -18,7 +18,7 @@ Wrench fz(double v) {
 
 const SelectionRules kRules{};  // factor 0.1, F_limit 15
 
-TEST(Selection, LearnsWhenTheForceDropsTenfoldOnALateralMotionInContact) {
+TEST(NncSelection, LearnsWhenTheForceDropsTenfoldOnALateralMotionInContact) {
   const Selection s = select_pattern_motion(fz(10), Motion::kXPlus, fz(0.9), false, kRules);
   EXPECT_EQ(s.decision, Decision::kLearn);
   EXPECT_EQ(s.reason, DecisionReason::kForceDropped);
@@ -26,20 +26,20 @@ TEST(Selection, LearnsWhenTheForceDropsTenfoldOnALateralMotionInContact) {
   EXPECT_DOUBLE_EQ(s.f_after, 0.9);
 }
 
-TEST(Selection, MagnitudeIsTheNormOfAllSixComponents) {
+TEST(NncSelection, MagnitudeIsTheNormOfAllSixComponents) {
   Wrench w;
   w << 1, 2, 2, 0, 0, 4;  // sqrt(1 + 4 + 4 + 16) = 5
   const Selection s = select_pattern_motion(w, Motion::kRzPlus, Wrench::Zero(), false, kRules);
   EXPECT_DOUBLE_EQ(s.f_before, 5.0);
 }
 
-TEST(Selection, ExactlyTenPercentIsOnlyRecall) {
+TEST(NncSelection, ExactlyTenPercentIsOnlyRecall) {
   const Selection s = select_pattern_motion(fz(10), Motion::kXPlus, fz(1.0), false, kRules);
   EXPECT_EQ(s.decision, Decision::kRecall);
   EXPECT_EQ(s.reason, DecisionReason::kInsufficientDrop);
 }
 
-TEST(Selection, InsertionAxisMotionsAreNeverLearnt) {
+TEST(NncSelection, InsertionAxisMotionsAreNeverLearnt) {
   for (const Motion m : {Motion::kZPlus, Motion::kZMinus}) {
     const Selection s = select_pattern_motion(fz(10), m, fz(0.5), false, kRules);
     EXPECT_EQ(s.decision, Decision::kRecall);
@@ -47,20 +47,20 @@ TEST(Selection, InsertionAxisMotionsAreNeverLearnt) {
   }
 }
 
-TEST(Selection, FreeSpaceStepsAreNeverLearnt) {
+TEST(NncSelection, FreeSpaceStepsAreNeverLearnt) {
   const Selection s = select_pattern_motion(fz(10), Motion::kYMinus, fz(0.5), true, kRules);
   EXPECT_EQ(s.decision, Decision::kRecall);
   EXPECT_EQ(s.reason, DecisionReason::kFreeSpaceStep);
 }
 
-TEST(Selection, NoForceBeforeMeansRecall) {
+TEST(NncSelection, NoForceBeforeMeansRecall) {
   const Selection s =
       select_pattern_motion(Wrench::Zero(), Motion::kXPlus, Wrench::Zero(), true, kRules);
   EXPECT_EQ(s.decision, Decision::kRecall);
   EXPECT_EQ(s.reason, DecisionReason::kInsufficientDrop);
 }
 
-TEST(Selection, ForceLimitAfterOrBeforeIsErrorRecovery) {
+TEST(NncSelection, ForceLimitAfterOrBeforeIsErrorRecovery) {
   auto s = select_pattern_motion(fz(5), Motion::kXPlus, fz(15), false, kRules);
   EXPECT_EQ(s.decision, Decision::kErrorRecovery);
   EXPECT_EQ(s.reason, DecisionReason::kForceLimitAfter);
@@ -71,14 +71,14 @@ TEST(Selection, ForceLimitAfterOrBeforeIsErrorRecovery) {
   EXPECT_EQ(s.decision, Decision::kRecall);
 }
 
-TEST(Selection, NanIsErrorRecovery) {
+TEST(NncSelection, NanIsErrorRecovery) {
   const auto s = select_pattern_motion(fz(std::numeric_limits<double>::quiet_NaN()), Motion::kXPlus,
                                        fz(1), false, kRules);
   EXPECT_EQ(s.decision, Decision::kErrorRecovery);
   EXPECT_EQ(s.reason, DecisionReason::kInvalidWrench);
 }
 
-TEST(Selection, RulesAreConfigurable) {
+TEST(NncSelection, RulesAreConfigurable) {
   SelectionRules r;
   r.learn_factor = 0.5;
   r.reject_insertion_axis = false;
@@ -96,7 +96,7 @@ TEST(Selection, RulesAreConfigurable) {
   EXPECT_THROW(validate(r), ParameterError);
 }
 
-TEST(Selection, EveryDecisionAndReasonHasAName) {
+TEST(NncSelection, EveryDecisionAndReasonHasAName) {
   EXPECT_EQ(to_string(Decision::kLearn), "learn");
   EXPECT_EQ(to_string(Decision::kRecall), "recall");
   EXPECT_EQ(to_string(Decision::kErrorRecovery), "error-recovery");
@@ -105,7 +105,7 @@ TEST(Selection, EveryDecisionAndReasonHasAName) {
   }
 }
 
-TEST(LearningStates, NamesRoundTripAndSayWhatLearns) {
+TEST(NncLearningStates, NamesRoundTripAndSayWhatLearns) {
   for (const auto s :
        {LearningState::kOn, LearningState::kOff, LearningState::kStart, LearningState::kStop}) {
     EXPECT_EQ(parse_learning_state(to_string(s)), s);

@@ -23,7 +23,7 @@ std::string slurp(const std::filesystem::path& p) {
   return s.str();
 }
 
-class Tool : public ::testing::Test {
+class NncTool : public ::testing::Test {
  protected:
   std::filesystem::path write(const std::string& name, const std::string& text) {
     const auto p = dir_ / name;
@@ -41,7 +41,7 @@ class Tool : public ::testing::Test {
   rac::test::TempDir dir_;
 };
 
-TEST_F(Tool, Art1PrintsEveryPresentationAndTheCategoryCount) {
+TEST_F(NncTool, Art1PrintsEveryPresentationAndTheCategoryCount) {
   const auto f = write("a.csv", "# three patterns\n1,1,0,0\n\n1,1,1,0\n0,1,1,0\n");
   const ToolRun r = run("art1 --rho 0.7 --L 2 --epochs 2 " + f.string());
   EXPECT_EQ(r.status, 0) << r.err;
@@ -52,7 +52,7 @@ TEST_F(Tool, Art1PrintsEveryPresentationAndTheCategoryCount) {
             "categories=3\n");
 }
 
-TEST_F(Tool, FamPrintsCategoriesPredictionsAndAccuracy) {
+TEST_F(NncTool, FamPrintsCategoriesPredictionsAndAccuracy) {
   const auto train = write("train.csv", "# a,label\n0.2,A\n0.4,B\n");
   const auto test = write("test.csv", "0.3,A\n0.35,B\n0.9,B\n");
   ToolRun r = run("fam --train " + train.string() + " --test " + test.string());
@@ -68,7 +68,7 @@ TEST_F(Tool, FamPrintsCategoriesPredictionsAndAccuracy) {
   EXPECT_NE(r.out.find("1,none,0\n2,none,0\n3,none,0\naccuracy=0\n"), std::string::npos) << r.out;
 }
 
-TEST_F(Tool, MalformedInputExitsWithStatusTwoAndOneLine) {
+TEST_F(NncTool, MalformedInputExitsWithStatusTwoAndOneLine) {
   const auto train = write("train.csv", "0.2,A\n\n1.5,B\n");
   const auto test = write("test.csv", "0.3,A\n");
   ToolRun r = run("fam --train " + train.string() + " --test " + test.string());
@@ -87,7 +87,7 @@ TEST_F(Tool, MalformedInputExitsWithStatusTwoAndOneLine) {
   EXPECT_NE(r.err.find("missing.csv:0: cannot open"), std::string::npos) << r.err;
 }
 
-TEST_F(Tool, ParametersOutsideTheirRangeExitWithStatusTwo) {
+TEST_F(NncTool, ParametersOutsideTheirRangeExitWithStatusTwo) {
   const auto f = write("a.csv", "1,0\n");
   ToolRun r = run("art1 --rho 1.5 " + f.string());
   EXPECT_EQ(r.status, 2);
@@ -100,7 +100,7 @@ TEST_F(Tool, ParametersOutsideTheirRangeExitWithStatusTwo) {
   EXPECT_EQ(r.status, 2);
 }
 
-TEST_F(Tool, KbDeriveCheckShowAndCompare) {
+TEST_F(NncTool, KbDeriveCheckShowAndCompare) {
   const auto kb = dir_ / "pkb.csv";
   ToolRun r = run("kb derive chamferless " + kb.string());
   ASSERT_EQ(r.status, 0) << r.err;
@@ -118,7 +118,7 @@ TEST_F(Tool, KbDeriveCheckShowAndCompare) {
   EXPECT_NE(r.out.find("categories_full=16\ncategories_incremental=16\n"), std::string::npos);
 }
 
-TEST_F(Tool, KbCheckNamesTheBrokenLine) {
+TEST_F(NncTool, KbCheckNamesTheBrokenLine) {
   const auto kb = dir_ / "pkb.csv";
   ASSERT_EQ(run("kb derive chamfered " + kb.string()).status, 0);
   std::string text = slurp(kb);
@@ -131,7 +131,7 @@ TEST_F(Tool, KbCheckNamesTheBrokenLine) {
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1);
 }
 
-TEST_F(Tool, SlopesPrintsEighteenBitsPerStep) {
+TEST_F(NncTool, SlopesPrintsEighteenBitsPerStep) {
   const auto f = write("trace.csv", "step,mx,my,mz\n1,2,0,-3\n2,4,0,-3\n3,3,0.05,-1\n");
   const ToolRun r = run("slopes --flat 10 --zero-band 0.1 " + f.string());
   EXPECT_EQ(r.status, 0) << r.err;
