@@ -13,6 +13,6 @@ rac_add_gtest(rac_test_console_server
   LIBS rac_test_console_fixture LABELS integration)
 
 rac_add_gtest(rac_test_rac_console
-  SOURCES test_rac_console.cpp
+  SOURCES test_rac_console.cpp test_rac_console_interactive.cpp
   LIBS rac_test_console_fixture LABELS integration)
 add_dependencies(rac_test_rac_console rac-console)

@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <string>
+#include <utility>
 
 #include "io/console/line_protocol.hpp"
 #include "io/console/rac_console/pipe_mode.hpp"
@@ -27,6 +28,10 @@ struct Interactive {
   bool done = false;
   bool lost = false;
   bool quitting = false;
+  bool typing = false;
+  bool line_done = false;  // a line was just handed over: libedit left the terminal cooked
+  bool ending = false;     // Ctrl-D seen: the line libedit hands over next is not sent  // keys
+                           // arrived since the last Enter, so libedit's line is current
 };
 Interactive g_session;
 
@@ -36,22 +41,48 @@ std::string history_path() {
 }
 
 // Print a line from the server above the prompt and redraw the prompt with the text typed.
+// Right after Enter libedit still holds the old line until the next key and draws the prompt
+// itself on that key, so then nothing is redrawn (a second prompt would show twice).
 void print_above_prompt(const std::string& line) {
   std::fputs("\r\033[K", stdout);
   std::fputs(line.c_str(), stdout);
   std::fputs("\n", stdout);
   std::fflush(stdout);
-  rl_forced_update_display();
+  if (g_session.typing) rl_forced_update_display();
+}
+
+// libedit's key reader. Ctrl-D ends the session: libedit's callback mode reports it only on
+// the very first line, so it is caught here and turned into Enter, whose line is dropped.
+int read_key(FILE* /*stream*/) {
+  constexpr unsigned char kCtrlD = 0x04;
+  unsigned char key = 0;
+  for (;;) {
+    const ssize_t n = ::read(STDIN_FILENO, &key, 1);
+    if (n == 1) break;
+    if (n < 0 && errno == EINTR) continue;
+    g_session.done = true;  // the terminal went away
+    return EOF;
+  }
+  if (key == kCtrlD) {
+    g_session.ending = true;
+    return '\r';
+  }
+  return key;
 }
 
 void on_input_line(char* raw) {
-  if (raw == nullptr) {  // Ctrl-D
-    std::fputs("\n", stdout);
+  if (raw == nullptr) {  // end of input
     g_session.done = true;
     return;
   }
+  g_session.typing = false;
+  g_session.line_done = true;
   const std::string line(raw);
-  std::free(raw);  // NOLINT(cppcoreguidelines-no-malloc): libedit allocates with malloc
+  std::free(raw);
+  if (g_session.ending) {
+    g_session.done = true;
+    return;
+  }  // NOLINT(cppcoreguidelines-no-malloc): libedit allocates with malloc
   if (!expects_reply(line)) return;
   add_history(line.c_str());
   const Tokens tokens = tokenise(line);
@@ -74,6 +105,7 @@ void drain_server() {
 
 int run_interactive_mode(ClientConnection& connection) {
   g_session = Interactive{&connection};
+  rl_getc_function = read_key;  // before any libedit call: the first one initialises libedit
   const std::string history = history_path();
   using_history();
   stifle_history(kHistoryLines);
@@ -86,9 +118,17 @@ int run_interactive_mode(ClientConnection& connection) {
       break;
     }
     if ((fds[1].revents & (POLLIN | POLLHUP | POLLERR)) != 0) drain_server();
-    if (!g_session.done && (fds[0].revents & (POLLIN | POLLHUP)) != 0) rl_callback_read_char();
+    if (!g_session.done && (fds[0].revents & (POLLIN | POLLHUP)) != 0) {
+      g_session.typing = true;
+      rl_callback_read_char();
+      // libedit restores the cooked terminal after each line and re-raws it only on the next
+      // key; until then the kernel would echo and line-buffer (and eat Ctrl-D). Re-raw now.
+      if (std::exchange(g_session.line_done, false)) rl_prep_terminal(1);
+    }
   }
   rl_callback_handler_remove();
+  rl_deprep_terminal();
+  std::fputs("\n", stdout);
   if (!history.empty()) write_history(history.c_str());
   if (g_session.lost) {
     std::fputs("\rrac-console: the server closed the connection\n", stderr);
