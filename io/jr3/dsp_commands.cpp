@@ -1,6 +1,7 @@
 // The DSP emulator's command words (memory_map.hpp Command): executed at the end of a step,
 // acknowledged by writing 0 (done) or 0xFFFF (-1, rejected) into command_word0.
 #include <Eigen/LU>
+#include <atomic>
 #include <cmath>
 
 #include "io/jr3/dsp_emulator.hpp"
@@ -52,18 +53,34 @@ bool DspEmulator::use_transform(int n) noexcept {
   const WrenchMatrix next = chain_matrix(links.data(), kMaxLinks);
   const WrenchMatrix next_inverse = next.inverse();
   if (!next_inverse.allFinite()) return false;
-  chain_.transform(next * transform_inverse_);  // filtered data re-expressed in the new frame
+  const WrenchMatrix change = next * transform_inverse_;
+  chain_.transform(change);  // filtered data re-expressed in the new frame at once
+  filter0_ = (change * filter0_.matrix()).array();
   transform_ = next;
   transform_inverse_ = next_inverse;
   area_.store(offset::kTransformNum, static_cast<std::uint16_t>(n));
+  republish_filters();
   return true;
 }
 
 void DspEmulator::set_offsets(const Wrench& sensor_frame) noexcept {
-  const Wrench delta = sensor_frame - offset_sets_[offset_set_];
-  chain_.shift((transform_ * delta).array());
+  const Channels change = (transform_ * (sensor_frame - offset_sets_[offset_set_])).array();
+  chain_.shift(change);
+  filter0_ -= change;
   offset_sets_[offset_set_] = sensor_frame;
   write_offsets();
+  republish_filters();
+}
+
+// The filter words as they are after a change of offsets, transform or full scales, written
+// at once under the update sequence (the reader never sees half of it).
+void DspEmulator::republish_filters() noexcept {
+  area_.store(offset::kEmulatorUpdateSeq, ++update_seq_);
+  std::atomic_thread_fence(std::memory_order_release);
+  write_force_array(offset::filter(0), filter0_);
+  for (int k = 1; k <= FilterChain::kStages; ++k)
+    write_force_array(offset::filter(k), chain_.output(k));
+  area_.store_release(offset::kEmulatorUpdateSeq, ++update_seq_);
 }
 
 void DspEmulator::write_offsets() noexcept {
@@ -75,11 +92,12 @@ void DspEmulator::write_offsets() noexcept {
 }
 
 bool DspEmulator::use_offset_set(int n) noexcept {
-  const Wrench next = offset_sets_[n];
-  const Wrench delta = next - offset_sets_[offset_set_];
-  chain_.shift((transform_ * delta).array());
+  const Channels change = (transform_ * (offset_sets_[n] - offset_sets_[offset_set_])).array();
+  chain_.shift(change);
+  filter0_ -= change;
   offset_set_ = n;
   write_offsets();
+  republish_filters();
   return true;
 }
 
@@ -112,7 +130,8 @@ bool DspEmulator::take_full_scales() noexcept {
     }
   }
   full_scale_ = next;
-  write_offsets();  // offsets are shown in counts of the new scales
+  write_offsets();
+  republish_filters();  // offsets are shown in counts of the new scales
   return true;
 }
 

@@ -106,6 +106,7 @@ class DspEmulator {
   bool take_full_scales() noexcept;
   bool reset_peaks() noexcept;
   void write_offsets() noexcept;
+  void republish_filters() noexcept;
   void set_offsets(const Wrench& sensor_frame) noexcept;
 
   DataArea area_;

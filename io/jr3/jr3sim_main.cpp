@@ -12,6 +12,10 @@
 // 8 kHz sample, what filter[K] shows (lb, lb·in, through the DSP's counts and full scales).
 //
 // Exit status: 0 done, 1 bad input (the message names the file/line/field), 2 runtime failure.
+#include <sys/mman.h>
+#include <sys/prctl.h>
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <csignal>
@@ -33,7 +37,17 @@
 namespace {
 
 std::atomic<bool> g_stop{false};
-extern "C" void on_signal(int) { g_stop.store(true); }
+// On the simulated clock the loop may sleep until the master advances, which a dead master
+// never does; so there the handler unlinks the segment itself and leaves at once.
+std::atomic<bool> g_exit_from_handler{false};
+char g_shm_name[256] = {};
+extern "C" void on_signal(int) {
+  if (g_exit_from_handler.load()) {
+    ::shm_unlink(g_shm_name);
+    ::_exit(0);
+  }
+  g_stop.store(true);
+}
 
 struct Options {
   std::string shm;
@@ -113,6 +127,9 @@ int run_live(const Options& o) {
   std::optional<rac::rt::SimClock> sim;
   if (!o.sim_clock.empty()) sim.emplace(rac::rt::SimClock::open(o.sim_clock));
   rac::jr3::MappedArea mapped = rac::jr3::create_sim_area(o.shm);
+  std::snprintf(g_shm_name, sizeof g_shm_name, "%s", o.shm.c_str());
+  g_exit_from_handler.store(sim.has_value());
+  ::prctl(PR_SET_PDEATHSIG, SIGTERM);  // a simulator never outlives the process that started it
   rac::jr3::DspEmulator dsp(mapped.area);
   if (o.cpu >= 0 || o.priority > 0) {
     const auto report = rac::rt::configure_current_thread({"jr3sim", o.cpu, o.priority, 64 * 1024});
