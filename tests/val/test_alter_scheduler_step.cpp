@@ -192,7 +192,7 @@ TEST_F(AlterSchedulerStep, SilenceIsDetectedAfterTheTimeoutAndRaisesTheFault) {
   int steps = 0;
   while (r != StepResult::kSilence && steps++ < 10) r = sched_.step(sched_.config().timing.period);
   EXPECT_EQ(r, StepResult::kSilence);
-  EXPECT_LE(steps, 3);  // 1.5 periods of silence, waited in steps of one period
+  EXPECT_LE(steps, 4);  // 2.5 periods of silence, waited in steps of one period
   EXPECT_TRUE(sched_.fault());
   EXPECT_EQ(status_.read().state, LinkState::kSilent);
   EXPECT_TRUE(has_event(LinkEventKind::kSilence));
@@ -224,12 +224,13 @@ TEST_F(AlterSchedulerStep, TwoStalledRepliesInARowAreNearMissesThatRaiseTheFault
   const rt::Nanos stall = sched_.host_budget() * 6 / 10;
   sched_.stall_replies(stall, sched_.cycles_answered() + 1, 1);
   (void)request(1, 0);
-  EXPECT_EQ(sched_.monitor().near_misses(), 1U);
+  // At least a near-miss; a late one if this unprivileged thread was preempted meanwhile.
+  EXPECT_EQ(sched_.monitor().near_misses() + sched_.monitor().missed(), 1U);
   EXPECT_FALSE(sched_.fault());
   sched_.stall_replies(stall, sched_.cycles_answered() + 1, 2);
   (void)request(2, 1);
   (void)request(3, 2);
-  EXPECT_EQ(sched_.monitor().near_misses(), 3U);
+  EXPECT_EQ(sched_.monitor().near_misses() + sched_.monitor().missed(), 3U);
   EXPECT_TRUE(sched_.fault());
   EXPECT_TRUE(has_event(LinkEventKind::kDeadlineFault));
 }

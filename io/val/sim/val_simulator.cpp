@@ -195,6 +195,7 @@ void ValSimulator::feed_alter_bytes(std::span<const std::uint8_t> bytes, rt::Nan
       continue;
     }
     ++stats_.stale_replies;
+    if (r != nullptr) last_stale_ = {r->seq, seq_, reply != nullptr, active_};
   }
   stats_.rx = decoder_.stats();
 }
@@ -263,12 +264,19 @@ bool ValSimulator::await_reply(rt::Nanos t0, rt::Nanos deadline, PathReply& repl
       feed_alter_bytes({buf.data(), got.bytes}, rt::real_clock().now(), &reply, &arrival);
     }
   }
+  timing_.request_written = sent_real - (lockstep ? sent_real : t0);
+  timing_.deadline = deadline - t0;
   if (arrival < 0) return false;
-  if (!lockstep) return arrival <= deadline;
+  timing_.reply_read = lockstep ? rt::real_clock().now() - sent_real : clock_.now() - t0;
+  if (!lockstep) {
+    timing_.reply_arrival = arrival - t0;
+    return arrival <= deadline;
+  }
   // Lock-step: simulated arrival = t0 + W(request) + real host turnaround + W(reply).
   const rt::Nanos turnaround = rt::real_clock().now() - sent_real;
   const rt::Nanos sim_arrival = t0 + config_.alter.wire_time(kNominalRequestFrame) + turnaround +
                                 config_.alter.wire_time(static_cast<std::size_t>(arrival));
+  timing_.reply_arrival = sim_arrival - t0;
   return sim_arrival <= deadline;
 }
 
@@ -286,6 +294,7 @@ CycleResult ValSimulator::run_cycle() {
   }
   ++cycle_;
   ++stats_.cycles;
+  timing_ = {};
   next_t0_ = t0 + config_.alter.period;
   if (faults_.find(FaultKind::kBreak, cycle_) != nullptr) {
     alter_.close();

@@ -23,6 +23,7 @@
 // Thread rule: one thread drives a ValSimulator (not thread safe). Not a real-time component
 // of the host: it may allocate (replies, history); its timing-critical path (pacing the
 // request, reading the reply) makes no allocation.
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -67,6 +68,14 @@ struct ValStats {
   std::uint64_t host_exceptions = 0;
   FrameStats rx;  // the decoder of host -> VAL bytes
   std::optional<AbortCode> last_abort;
+};
+
+/// Timing of the last cycle, relative to its start t0 [ns] (-1: did not happen).
+struct CycleTiming {
+  rt::Nanos request_written = -1;  // the request's last byte written
+  rt::Nanos reply_read = -1;       // the reply's last byte read
+  rt::Nanos reply_arrival = -1;    // the reply's modelled arrival at VAL
+  rt::Nanos deadline = -1;
 };
 
 /// One applied reply, in order (the motion history tests check for duplicates and gaps).
@@ -130,6 +139,8 @@ class ValSimulator {
   void add_fault(const Fault& f) { faults_.add(f); }
   [[nodiscard]] const ValStats& stats() const noexcept { return stats_; }
   [[nodiscard]] const std::vector<AppliedReply>& history() const noexcept { return history_; }
+  /// Timing of the last run_cycle() (for diagnosing late cycles).
+  [[nodiscard]] const CycleTiming& last_cycle_timing() const noexcept { return timing_; }
   [[nodiscard]] Pose pose() const;
   [[nodiscard]] const ValSimConfig& config() const noexcept { return config_; }
   /// "STATUS ..." key=value line (also the STATUS command's last line).
@@ -188,6 +199,8 @@ class ValSimulator {
   rt::Nanos next_t0_ = 0;
   rt::Nanos last_arrival_ = 0;         // wire model: arrival of the last host byte [clock ns]
   std::size_t reply_frame_bytes_ = 0;  // bytes of the frame being received
+  CycleTiming timing_;
+  std::array<int, 4> last_stale_{};  // diagnostics: stale reply seq, expected seq, in wait, active
   std::uint64_t junk_seed_ = 0x2545F4914F6CDD1DULL;
 };
 

@@ -124,8 +124,18 @@ int main(int argc, char** argv) {
         sim.service(20 * rac::rt::kNanosPerMilli);
         continue;
       }
-      if (const char* what = describe(sim.run_cycle())) {
+      const rac::val::CycleResult result = sim.run_cycle();
+      if (const char* what = describe(result)) {
         std::cerr << "valsim: ALTER " << what << " at cycle " << sim.stats().cycles << "\n";
+      }
+      if (result == rac::val::CycleResult::kLate || result == rac::val::CycleResult::kAborted) {
+        const auto& t = sim.last_cycle_timing();
+        std::fprintf(stderr,
+                     "valsim: cycle %llu late: request written %.3f ms, reply read %.3f ms, "
+                     "arrived %.3f ms, deadline %.3f ms after t0\n",
+                     static_cast<unsigned long long>(sim.stats().cycles),
+                     rac::rt::to_millis(t.request_written), rac::rt::to_millis(t.reply_read),
+                     rac::rt::to_millis(t.reply_arrival), rac::rt::to_millis(t.deadline));
       }
     }
     std::cout << sim.status_line() << std::endl;

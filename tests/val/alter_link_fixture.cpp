@@ -1,0 +1,71 @@
+#include "tests/val/alter_link_fixture.hpp"
+
+#include <cstdio>
+
+namespace rac::test {
+
+AlterLinkTest::AlterLinkTest() = default;
+
+AlterLinkTest::~AlterLinkTest() {
+  if (sched_) sched_->stop();
+}
+
+void AlterLinkTest::launch(const std::vector<std::string>& valsim_args) {
+  std::vector<std::string> args = valsim_args;
+  args.insert(args.end(), {"--priority", "70"});
+  valsim_ = std::make_unique<ValsimProcess>(args, (dir_ / "history.csv").string());
+  alter_.emplace(val::SerialLine::open({valsim_->alter_pty(), val::kDefaultAlterBaud}));
+  terminal_.emplace(
+      val::SerialLine::open({valsim_->supervisor_pty(), val::kDefaultSupervisorBaud}));
+  sched_ = std::make_unique<cell::AlterScheduler>(config_, *alter_, rt::real_clock(), commands_,
+                                                  completions_, status_, &events_);
+  (void)sched_->start({"rac-alter", -1, 80, 64 * 1024});
+  supervise("CALIBRATE");
+  std::printf("%s\n", config_.timing.describe().c_str());
+}
+
+val::Increment AlterLinkTest::increment(std::uint64_t k) {
+  return {0.01 * static_cast<double>(1 + k % 37), 0.01 * static_cast<double>(1 + k % 11),
+          -0.01 * static_cast<double>(1 + k % 5), 0.0,
+          0.01 * static_cast<double>(k % 3),      0.0};
+}
+
+void AlterLinkTest::push_commands(std::uint64_t first, std::uint64_t last) {
+  for (std::uint64_t k = first; k <= last; ++k) ASSERT_TRUE(commands_.try_push({k, increment(k)}));
+}
+
+void AlterLinkTest::supervise(const std::string& command) {
+  const val::SupervisorReply r = terminal_->execute(command);
+  ASSERT_TRUE(r.ok) << command << ": " << r.text();
+}
+
+void AlterLinkTest::drain() {
+  while (auto e = events_.try_pop()) seen_events_.push_back(*e);
+  while (auto c = completions_.try_pop()) seen_completions_.push_back(*c);
+}
+
+std::optional<cell::LinkEvent> AlterLinkTest::event(cell::LinkEventKind kind) const {
+  for (const auto& e : seen_events_) {
+    if (e.kind == kind) return e;
+  }
+  return std::nullopt;
+}
+
+void AlterLinkTest::expect_consistent_motion_history() {
+  ASSERT_EQ(valsim_->quit(), 0);
+  std::vector<val::Increment> applied;
+  for (const auto& h : valsim_->history()) {
+    if ((h.flags & val::kFlagCommand) != 0) applied.push_back(h.values);
+  }
+  ASSERT_EQ(applied.size(), seen_completions_.size());
+  for (std::size_t i = 0; i < seen_completions_.size(); ++i) {
+    const cell::MotionCompletion& c = seen_completions_[i];
+    EXPECT_EQ(c.command_seq, i + 1) << "a duplicate or a gap at completion " << i;
+    EXPECT_EQ(c.outcome, cell::CompletionOutcome::kApplied);
+    const auto want = increment(c.command_seq).values(), got = applied[i].values();
+    for (std::size_t a = 0; a < 6; ++a)
+      EXPECT_NEAR(got[a], want[a], 1e-9) << "command " << c.command_seq;
+  }
+}
+
+}  // namespace rac::test

@@ -1,0 +1,77 @@
+#pragma once
+// The fault tests' fixture: valsim as its own process on fresh pty pairs, the host's ALTER
+// scheduler on its own thread on the ALTER line, and the supervisor terminal on the other
+// line - every part real, at the real 28 ms period and the default baud rates.
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "io/val/supervisor_terminal.hpp"
+#include "rt/cell/alter/alter_scheduler.hpp"
+#include "tests/support/temp_dir.hpp"
+#include "tests/val/valsim_process.hpp"
+
+namespace rac::test {
+
+class AlterLinkTest : public ::testing::Test {
+ protected:
+  AlterLinkTest();
+  ~AlterLinkTest() override;
+
+  /// Starts valsim with `valsim_args` (SCHED_FIFO when allowed), opens both lines, starts
+  /// the scheduler and calibrates the robot.
+  void launch(const std::vector<std::string>& valsim_args = {});
+  /// The NNC's k-th command (distinct per k, within the per-cycle limits).
+  static val::Increment increment(std::uint64_t k);
+  /// Pushes commands first..last.
+  void push_commands(std::uint64_t first, std::uint64_t last);
+  /// Supervisor command that must succeed.
+  void supervise(const std::string& command);
+  /// Waits (in periods, at most `max_periods`) until `done(status)`; drains events and
+  /// completions meanwhile. @return the last status.
+  template <typename Pred>
+  cell::LinkStatus wait_until(Pred done, int max_periods);
+  /// Waits for the link to leave kActive.
+  cell::LinkStatus wait_for_end(int max_periods) {
+    return wait_until([](const cell::LinkStatus& s) { return s.state != cell::LinkState::kActive; },
+                      max_periods);
+  }
+  /// The first event of `kind` drained so far, if any.
+  [[nodiscard]] std::optional<cell::LinkEvent> event(cell::LinkEventKind kind) const;
+  /// Checks that the completions are commands 1..N in order, all applied, and that valsim's
+  /// history holds exactly those increments in the same order (no duplicate, no gap).
+  void expect_consistent_motion_history();
+  void drain();
+
+  [[nodiscard]] rt::Nanos period() const { return config_.timing.period; }
+
+  TempDir dir_;
+  cell::AlterSchedulerConfig config_;
+  rt::SpscChannel<cell::MotionCommand> commands_{512};
+  rt::SpscChannel<cell::MotionCompletion> completions_{512};
+  rt::SpscChannel<cell::LinkEvent> events_{4096};
+  rt::Mailbox<cell::LinkStatus> status_;
+  std::unique_ptr<ValsimProcess> valsim_;
+  std::optional<val::SerialLine> alter_;
+  std::optional<val::SupervisorTerminal> terminal_;
+  std::unique_ptr<cell::AlterScheduler> sched_;
+  std::vector<cell::LinkEvent> seen_events_;
+  std::vector<cell::MotionCompletion> seen_completions_;
+};
+
+template <typename Pred>
+cell::LinkStatus AlterLinkTest::wait_until(Pred done, int max_periods) {
+  cell::LinkStatus s = status_.read();
+  for (int i = 0; i < max_periods && !done(s); ++i) {
+    (void)rt::real_clock().sleep_until(rt::real_clock().now() + period());
+    drain();
+    s = status_.read();
+  }
+  drain();
+  return s;
+}
+
+}  // namespace rac::test

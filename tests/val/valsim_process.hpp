@@ -1,0 +1,45 @@
+#pragma once
+// valsim as a child process for the fault tests: started with its own pty pairs, driven
+// through its stdin control channel, stopped with QUIT (which writes its motion history).
+#include <sys/types.h>
+
+#include <string>
+#include <vector>
+
+#include "io/val/sim/val_simulator.hpp"
+
+namespace rac::test {
+
+class ValsimProcess {
+ public:
+  /// Starts bin_dir()/valsim with `args` (plus --history into `history_file`) and reads the
+  /// pty names it prints. @throw std::runtime_error when it does not start.
+  ValsimProcess(const std::vector<std::string>& args, std::string history_file);
+  ValsimProcess(const ValsimProcess&) = delete;
+  ValsimProcess& operator=(const ValsimProcess&) = delete;
+  ~ValsimProcess();
+
+  [[nodiscard]] const std::string& alter_pty() const { return alter_pty_; }
+  [[nodiscard]] const std::string& supervisor_pty() const { return supervisor_pty_; }
+  [[nodiscard]] const std::string& link_description() const { return link_line_; }
+
+  /// Runs a command through valsim's stdin; returns its reply lines.
+  std::vector<std::string> control(const std::string& command);
+  /// The value of `key` in valsim's STATUS line (key=value), or -1.
+  long long status_value(const std::string& key);
+  /// QUIT, wait for the exit, and read the history. @return the exit status.
+  int quit();
+  /// The applied replies valsim recorded (after quit()).
+  [[nodiscard]] const std::vector<val::AppliedReply>& history() const { return history_; }
+
+ private:
+  std::string read_line();
+  pid_t pid_ = -1;
+  int to_child_ = -1;
+  int from_child_ = -1;
+  std::string buffered_;
+  std::string alter_pty_, supervisor_pty_, link_line_, history_file_;
+  std::vector<val::AppliedReply> history_;
+};
+
+}  // namespace rac::test
