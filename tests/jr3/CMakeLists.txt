@@ -18,3 +18,11 @@ rac_add_gtest(rac_test_jr3_processes
   SOURCES test_jr3sim_processes.cpp ${rac_jr3_sampler_sources}
   LIBS rac_io_jr3 LABELS "integration;fault")
 add_dependencies(rac_test_jr3_processes jr3sim)
+
+rac_add_gtest(rac_test_jr3_sampler
+  SOURCES test_sampler.cpp ${rac_jr3_sampler_sources}
+  LIBS rac_io_jr3 LABELS unit)
+
+rac_add_gtest(rac_test_jr3_capture
+  SOURCES test_capture.cpp ${rac_jr3_sampler_sources}
+  LIBS rac_io_jr3 LABELS "unit;concurrency")

@@ -1,0 +1,104 @@
+// The NNC's steady-state capture on the lock-step clock: the master thread runs one DSP sample
+// and one sampler cycle per tick while the test thread (the "NNC worker") captures.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <vector>
+
+#include "io/jr3/dsp_emulator.hpp"
+#include "rt/cell/sampler/steady_state_capture.hpp"
+#include "tests/jr3/lock_step.hpp"
+
+namespace {
+using namespace rac::jr3;
+using namespace rac::cell;
+using rac::rt::kNanosPerMilli;
+
+class CaptureOnLockStep : public ::testing::Test {
+ protected:
+  CaptureOnLockStep()
+      : dsp_(DataArea(words_.data())),
+        sampler_(DataArea(words_.data()), SamplerConfig{}),
+        lock_([this](rac::rt::Nanos now) {
+          dsp_.step(raw_);
+          (void)sampler_.step(now);
+        }) {}
+  void SetUp() override {
+    registration_.emplace(lock_.clock().register_thread());
+    ASSERT_TRUE(lock_.start(1));
+  }
+  void TearDown() override {
+    registration_.reset();
+    lock_.stop();
+  }
+  std::vector<std::uint32_t> words_ = std::vector<std::uint32_t>(kDataAreaWords);
+  DspEmulator dsp_;
+  Sampler sampler_;
+  Wrench raw_ = Wrench::Zero();  // written by the test thread only while the master waits
+  rac::test::LockStep lock_;
+  std::optional<rac::rt::SimClock::Registration> registration_;
+};
+
+TEST_F(CaptureOnLockStep, FixedModeWaitsTheSettleTimeThenAveragesTheWindow) {
+  raw_ << 2, -1, 6, 0.5, 0, -0.5;
+  ASSERT_TRUE(lock_.wait_ticks(10));
+  CaptureConfig config;  // 500 ms settle, 400-sample window
+  SteadyStateCapture capture(sampler_, lock_.clock(), config);
+  const SpatialPattern p = capture.capture();
+  EXPECT_EQ(p.end, SpatialPattern::End::kSettled);
+  EXPECT_TRUE(p.steady);
+  EXPECT_EQ(p.samples, 400u);
+  EXPECT_LT((p.mean - raw_).cwiseAbs().maxCoeff(), 0.01);
+  EXPECT_LT(p.max_spread, 0.01);
+  EXPECT_GE(p.waited, 550 * kNanosPerMilli);                    // settle + 50 ms window
+  EXPECT_LE(p.waited, 550 * kNanosPerMilli + 2 * config.poll);  // no longer than needed
+}
+
+TEST_F(CaptureOnLockStep, AdaptiveModeEndsAsSoonAsTheWindowIsSteady) {
+  raw_ << 2, -1, 6, 0.5, 0, -0.5;
+  ASSERT_TRUE(lock_.wait_ticks(4000));  // settled already
+  CaptureConfig config;
+  config.adaptive = true;
+  SteadyStateCapture capture(sampler_, lock_.clock(), config);
+  const SpatialPattern p = capture.capture();
+  EXPECT_EQ(p.end, SpatialPattern::End::kAdaptive);
+  EXPECT_TRUE(p.steady);
+  EXPECT_LT(p.waited, 100 * kNanosPerMilli);
+  EXPECT_LT((p.mean - raw_).cwiseAbs().maxCoeff(), 0.01);
+}
+
+TEST_F(CaptureOnLockStep, NoisyReadingIsReportedNotSteadyWithItsSpread) {
+  Wrench sigma = Wrench::Constant(3.0);
+  dsp_.faults().set_noise(sigma);
+  ASSERT_TRUE(lock_.wait_ticks(10));
+  CaptureConfig config;
+  config.adaptive = true;
+  SteadyStateCapture capture(sampler_, lock_.clock(), config);
+  const SpatialPattern p = capture.capture();
+  EXPECT_EQ(p.end, SpatialPattern::End::kSettled);  // never steady: waited the full settle
+  EXPECT_FALSE(p.steady);
+  EXPECT_GT(p.max_spread, config.steady_spread);
+}
+
+TEST_F(CaptureOnLockStep, StaleSensorTimesOutNotSteady) {
+  dsp_.set_frozen(true);
+  ASSERT_TRUE(lock_.wait_ticks(10));
+  CaptureConfig config;
+  config.max_wait = 800 * kNanosPerMilli;
+  SteadyStateCapture capture(sampler_, lock_.clock(), config);
+  const SpatialPattern p = capture.capture();
+  EXPECT_FALSE(p.steady);
+  EXPECT_TRUE((p.flags & sample_flag::kStale) != 0);
+}
+
+TEST(CaptureConfig, SettleBelowTheBudgetNeedsAdaptiveMode) {
+  CaptureConfig c;
+  c.settle = 200 * kNanosPerMilli;
+  EXPECT_THROW(c.validate(), SamplerConfigError);
+  c.adaptive = true;
+  EXPECT_NO_THROW(c.validate());
+  c.window = 1;
+  EXPECT_THROW(c.validate(), SamplerConfigError);
+}
+
+}  // namespace
