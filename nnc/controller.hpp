@@ -19,6 +19,11 @@
 // allocates, locks or throws: begin_insertion, predict and observe are bounded by the
 // capacities in the LearningProfile (a test counts allocations). Time is read through the
 // rac::rt::Clock given at construction (a real clock: processing times are CPU work).
+// knowledge_base() may be saved (kb_file.hpp) by the owning thread, e.g. between insertions;
+// another thread must not read it while the worker may call observe().
+// Budget (bench/nnc, 2-core 2.1 GHz host, CPU time): predict ~0.04 us with 12 categories and
+// ~3 us with 1000; a full rebuild of a 100-pair KB (2 epochs) ~70 us; all far inside the
+// 28 ms ALTER cycle.
 #include <array>
 #include <cstdint>
 

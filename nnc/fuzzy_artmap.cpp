@@ -26,8 +26,9 @@ void validate(const FamParams& params) {
   require_unit(params.rho_ab, "rho_ab");
   require_unit(params.rho_b, "rho_b");
   require_unit(params.epsilon, "epsilon");
-  if (params.epochs < 1) {
-    throw ParameterError("epochs must be at least 1, got " + std::to_string(params.epochs));
+  if (params.epochs < 1 || params.epochs > kMaxEpochs) {
+    throw ParameterError("epochs must be from 1 to " + std::to_string(kMaxEpochs) + ", got " +
+                         std::to_string(params.epochs));
   }
 }
 

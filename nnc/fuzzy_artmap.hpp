@@ -29,6 +29,9 @@
 
 namespace rac::nnc {
 
+/// Upper bound on epochs: the category capacity a full retrain needs grows with it.
+inline constexpr int kMaxEpochs = 1000;
+
 /// Network parameters. Defaults are the cell's (BRIEF, "The NNC").
 struct FamParams {
   double alpha = 0.001;    ///< choice parameter α, > 0
@@ -37,7 +40,7 @@ struct FamParams {
   double rho_ab = 0.7;     ///< map-field vigilance ρ_ab, [0, 1]
   double rho_b = 0.9;      ///< vigilance ρ_b of ART_b, [0, 1]
   double epsilon = 0.001;  ///< match-tracking increment ε, [0, 1]
-  int epochs = 2;          ///< presentations of the whole training set per (re)training, >= 1
+  int epochs = 2;  ///< presentations of the whole training set per (re)training, 1..kMaxEpochs
 };
 
 /// @throw ParameterError naming the parameter, its value and its range.

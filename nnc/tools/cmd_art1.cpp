@@ -5,6 +5,7 @@
 #include "nnc/art1.hpp"
 #include "nnc/csv_reader.hpp"
 #include "nnc/errors.hpp"
+#include "nnc/fuzzy_artmap.hpp"
 #include "nnc/tools/commands.hpp"
 
 namespace rac::nnc::tool {
@@ -19,8 +20,10 @@ struct Art1Options {
 
 int run_art1(const Art1Options& o) {
   validate_art1_vigilance(o.rho);
-  if (o.epochs < 1)
-    throw ParameterError("--epochs must be at least 1, got " + std::to_string(o.epochs));
+  if (o.epochs < 1 || o.epochs > kMaxEpochs) {
+    throw ParameterError("--epochs must be from 1 to " + std::to_string(kMaxEpochs) + ", got " +
+                         std::to_string(o.epochs));
+  }
   const CsvTable table = read_csv_file(o.file);
   const Eigen::MatrixXd rows = parse_binary_rows(table);
   // Each presentation commits at most one node: rows · epochs nodes always suffice.
