@@ -15,25 +15,24 @@ CellConfig parse_cell_config(std::string_view text, const std::string& src) {
   const auto& cell = cd::section(root, "cell", src);
   cd::check_keys(sup, {"linear_lb_per_mm", "angular_lbin_per_deg"}, src, "support");
   cd::check_keys(arm,
-                 {"errors", "leak_sign", "backlash_mm", "backlash_deg", "repeatability_mm",
-                  "stretch"},
+                 {"errors", "systematic_leak", "leak_sign", "backlash_mm", "backlash_deg",
+                  "repeatability_mm", "stretch"},
                  src, "arm");
   cd::check_keys(sen,
-                 {"natural_hz", "damping", "move_kick_lb_per_mm", "impact_min_lb",
-                  "impact_max_lb", "speed", "noise_lb", "powered_noise_lb", "stretch_gain",
-                  "drift_lb_per_day", "drift_acceleration", "load_weight_lb", "load_com_mm",
-                  "quantise"},
+                 {"natural_hz", "damping", "move_kick_lb_per_mm", "impact_min_lb", "impact_max_lb",
+                  "speed", "noise_lb", "powered_noise_lb", "stretch_gain", "drift_lb_per_day",
+                  "drift_acceleration", "load_weight_lb", "load_com_mm", "quantise"},
                  src, "sensor");
   cd::check_keys(cell, {"start_height_mm"}, src, "cell");
 
   CellConfig c;
   const auto num = [&](const toml::table& t, std::string_view section, std::string_view key,
-                       double& value, double min, double max) {
-    value = cd::number(t, key, value, min, max, src, section);
-  };
+                       double& value, double min,
+                       double max) { value = cd::number(t, key, value, min, max, src, section); };
   num(sup, "support", "linear_lb_per_mm", c.support.linear_lb_per_mm, 0.1, 1000.0);
   num(sup, "support", "angular_lbin_per_deg", c.support.angular_lbin_per_deg, 0.1, 10000.0);
   c.arm.errors_enabled = cd::flag(arm, "errors", true, src, "arm");
+  c.arm.systematic_leak = cd::flag(arm, "systematic_leak", false, src, "arm");
   num(arm, "arm", "leak_sign", c.arm.leak_sign, -1.0, 1.0);
   num(arm, "arm", "backlash_mm", c.arm.backlash_mm, 0.0, 1.0);
   num(arm, "arm", "backlash_deg", c.arm.backlash_deg, 0.0, 1.0);

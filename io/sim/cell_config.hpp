@@ -2,7 +2,8 @@
 // The simulated cell's physics settings: config/cell/cell.toml (optional; every key optional,
 // the defaults below are BRIEF's). Unknown keys and bad values are errors naming the key.
 //   [support] linear_lb_per_mm (15), angular_lbin_per_deg (30)
-//   [arm]     errors (true), leak_sign (1), backlash_mm (0.05), backlash_deg (0.02),
+//   [arm]     errors (true), systematic_leak (false), leak_sign (1), backlash_mm (0.05),
+//   backlash_deg (0.02),
 //             repeatability_mm (0.2: 3 sigma of a PLACE/HOME), stretch (0.6: 0 folded, 1 at
 //             full reach, for the sensor's chatter noise)
 //   [sensor]  natural_hz (10), damping (0.22), move_kick_lb_per_mm (0.5), impact_min_lb (10),

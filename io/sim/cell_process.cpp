@@ -36,9 +36,7 @@ bool parent_gone() {
   return ::read(STDIN_FILENO, buf, sizeof buf) == 0;
 }
 
-bool should_stop(const val::ValSimulator& val) {
-  return g_stop != 0 || val.quit_requested();
-}
+bool should_stop(const val::ValSimulator& val) { return g_stop != 0 || val.quit_requested(); }
 
 jr3::Wrench to_raw(const Wrench6& w) {
   jr3::Wrench r;

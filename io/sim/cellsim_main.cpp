@@ -6,10 +6,9 @@
 //                 [--linear-stiffness K] [--angular-stiffness K]
 //   cellsim teach --parts NAME --out FILE [--config-dir D] [--seed N] [--prime]
 // (io/sim/cell_process.hpp, probe_command.hpp and teach_command.hpp document each.)
+#include <CLI/CLI.hpp>
 #include <exception>
 #include <iostream>
-
-#include <CLI/CLI.hpp>
 
 #include "io/sim/cell_config.hpp"
 #include "io/sim/cell_process.hpp"

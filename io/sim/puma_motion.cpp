@@ -28,7 +28,9 @@ PumaMotion::Vector6 PumaMotion::execute(const Vector6& commanded) noexcept {
     last_direction_[k] = direction;
     out[k] += direction * size;
     if (e.leak_axis >= 0) {
-      out[e.leak_axis] += config_.leak_sign * e.leak_ratio * size * uniform_(rng_);
+      const double u = uniform_(rng_);
+      const double share = config_.systematic_leak ? config_.leak_sign * u : 2.0 * u - 1.0;
+      out[e.leak_axis] += share * e.leak_ratio * size;
     }
   }
   return out;

@@ -8,8 +8,9 @@
 //    Gaussian noise proportional to |commanded| / nominal, clipped at 3 sigma;
 //  - cross coupling: BRIEF gives the worst leak of each axis into one other axis as a ratio of
 //    the step's number (mm/mm, mm/deg, deg/deg); the leak of one step is drawn uniformly in
-//    [0, worst] with a fixed sign (a systematic kinematic error, configurable), so its mean is
-//    half the worst and no step exceeds it;
+//    [-worst, +worst] (default: the worst of 10 such steps is ~0.9 worst, as measured; over an
+//    insertion the leaks add like a random walk), or, with systematic_leak, in [0, worst] with
+//    leak_sign (a kinematic error that drifts the same way every step: much harder);
 //  - backlash: when an axis reverses, the first `backlash` of motion is lost in the gears.
 // The encoders do not see these errors (the joint servo settles where its model says; the
 // errors are in gearing, backlash and the kinematic model): VAL reports the commanded path.
@@ -41,10 +42,11 @@ struct PumaErrorConfig {
       {0.211, 0.016, 2, 0.37},  // Ry: 37% into Z
       {0.218, 0.012, 3, 0.31},  // Rz: 31% into Rx
   }};
-  double leak_sign = 1.0;      ///< sign of every leak (+1 or -1)
-  double backlash_mm = 0.05;   ///< lost at a reversal of a linear axis
-  double backlash_deg = 0.02;  ///< lost at a reversal of a rotation axis
-  bool errors_enabled = true;  ///< false: the arm moves exactly as commanded
+  bool systematic_leak = false;  ///< leaks in [0, worst] * leak_sign, not [-worst, worst]
+  double leak_sign = 1.0;        ///< sign of every leak when systematic (+1 or -1)
+  double backlash_mm = 0.05;     ///< lost at a reversal of a linear axis
+  double backlash_deg = 0.02;    ///< lost at a reversal of a rotation axis
+  bool errors_enabled = true;    ///< false: the arm moves exactly as commanded
 };
 
 class PumaMotion {

@@ -25,7 +25,8 @@ std::vector<double> parse_numbers(std::string_view args) {
 
 std::string trimmed(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
+    s.remove_suffix(1);
   return std::string(s);
 }
 
@@ -45,8 +46,12 @@ SimulatedCell::SimulatedCell(const std::filesystem::path& config_dir, const std:
 
 Pose6 SimulatedCell::start_pose(double dx, double dy, double drz) {
   std::normal_distribution<double> error(0.0, config_.repeatability_mm / 3.0);
-  return {dx + error(placement_rng_), dy + error(placement_rng_), config_.start_height_mm,
-          0.0, 0.0, drz};
+  return {dx + error(placement_rng_),
+          dy + error(placement_rng_),
+          config_.start_height_mm,
+          0.0,
+          0.0,
+          drz};
 }
 
 void SimulatedCell::place(double dx_mm, double dy_mm, double drz_deg) {

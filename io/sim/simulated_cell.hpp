@@ -47,8 +47,8 @@ namespace rac::sim {
 
 /// A change of the static wrench for the sensor thread.
 struct SensorEvent {
-  Wrench contact;                                    ///< tool frame [lb, lb·in]
-  Eigen::Vector3d motion_mm = Eigen::Vector3d::Zero();  ///< the true move (world)
+  Wrench contact;                                          ///< tool frame [lb, lb·in]
+  Eigen::Vector3d motion_mm = Eigen::Vector3d::Zero();     ///< the true move (world)
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  ///< the peg's actual orientation
   bool move = false;     ///< a move (ring, impact) or a placement (static)
   bool powered = false;  ///< ALTER running (arm servo powered)

@@ -46,36 +46,81 @@ std::vector<TeachCase> cases(const PartsConfig& parts, bool prime) {
   const Pose6 none{};
   c.push_back({"free space", false, {30, 0, 8}, {30, 0, 8}, none, 2, 0.0, false});
   c.push_back({"face: pressed down", false, {30, 25, 1}, {30, 25, 1}, {0, 0, -0.1}, 2, 7.5, true});
-  const struct { const char* name; Pose6 push; int k; } walls[] = {
-      {"wall on +X", {0.1, 0, 0}, 0}, {"wall on -X", {-0.1, 0, 0}, 0},
-      {"wall on +Y", {0, 0.1, 0}, 1}, {"wall on -Y", {0, -0.1, 0}, 1}};
-  for (const auto& w : walls) c.push_back({w.name, false, {0, 0, 5}, {0, 0, -8}, w.push, w.k, 7.5, false});
-  const struct { const char* name; Pose6 push; int k; } tilts[] = {
-      {"tilted +Rx in the hole", {0, 0, 0, 0.1, 0, 0}, 3}, {"tilted -Rx in the hole", {0, 0, 0, -0.1, 0, 0}, 3},
-      {"tilted +Ry in the hole", {0, 0, 0, 0, 0.1, 0}, 4}, {"tilted -Ry in the hole", {0, 0, 0, 0, -0.1, 0}, 4}};
-  for (const auto& t : tilts) c.push_back({t.name, false, {0, 0, 5}, {0, 0, -10}, t.push, t.k, 7.5, false});
-  c.push_back({"square twisted +Rz in its hole", true, {0, 0, 5}, {0, 0, -8}, {0, 0, 0, 0, 0, 0.1}, 5, 7.5, false});
-  c.push_back({"square twisted -Rz in its hole", true, {0, 0, 5}, {0, 0, -8}, {0, 0, 0, 0, 0, -0.1}, 5, 7.5, false});
+  const struct {
+    const char* name;
+    Pose6 push;
+    int k;
+  } walls[] = {{"wall on +X", {0.1, 0, 0}, 0},
+               {"wall on -X", {-0.1, 0, 0}, 0},
+               {"wall on +Y", {0, 0.1, 0}, 1},
+               {"wall on -Y", {0, -0.1, 0}, 1}};
+  for (const auto& w : walls)
+    c.push_back({w.name, false, {0, 0, 5}, {0, 0, -8}, w.push, w.k, 7.5, false});
+  const struct {
+    const char* name;
+    Pose6 push;
+    int k;
+  } tilts[] = {{"tilted +Rx in the hole", {0, 0, 0, 0.1, 0, 0}, 3},
+               {"tilted -Rx in the hole", {0, 0, 0, -0.1, 0, 0}, 3},
+               {"tilted +Ry in the hole", {0, 0, 0, 0, 0.1, 0}, 4},
+               {"tilted -Ry in the hole", {0, 0, 0, 0, -0.1, 0}, 4}};
+  for (const auto& t : tilts)
+    c.push_back({t.name, false, {0, 0, 5}, {0, 0, -10}, t.push, t.k, 7.5, false});
+  c.push_back({"square twisted +Rz in its hole",
+               true,
+               {0, 0, 5},
+               {0, 0, -8},
+               {0, 0, 0, 0, 0, 0.1},
+               5,
+               7.5,
+               false});
+  c.push_back({"square twisted -Rz in its hole",
+               true,
+               {0, 0, 5},
+               {0, 0, -8},
+               {0, 0, 0, 0, 0, -0.1},
+               5,
+               7.5,
+               false});
   if (!parts.chamfered()) {
     const double o = 0.4;  // one X step from the centre: the relieving move drops it in
-    const struct { const char* name; double x, y; } rims[] = {
-        {"rim: hole toward -X", o, 0}, {"rim: hole toward +X", -o, 0},
-        {"rim: hole toward -Y", 0, o}, {"rim: hole toward +Y", 0, -o}};
+    const struct {
+      const char* name;
+      double x, y;
+    } rims[] = {{"rim: hole toward -X", o, 0},
+                {"rim: hole toward +X", -o, 0},
+                {"rim: hole toward -Y", 0, o},
+                {"rim: hole toward +Y", 0, -o}};
     for (const auto& r : rims) {
       c.push_back({r.name, false, {r.x, r.y, 1}, {r.x, r.y, 1}, {0, 0, -0.1}, 2, 6.0, false});
     }
   } else if (prime) {
-    const struct { const char* name; double x, y; } edges[] = {
-        {"chamfer edge: hole toward -X", 1, 0}, {"chamfer edge: hole toward +X", -1, 0},
-        {"chamfer edge: hole toward -Y", 0, 1}, {"chamfer edge: hole toward +Y", 0, -1}};
+    const struct {
+      const char* name;
+      double x, y;
+    } edges[] = {{"chamfer edge: hole toward -X", 1, 0},
+                 {"chamfer edge: hole toward +X", -1, 0},
+                 {"chamfer edge: hole toward -Y", 0, 1},
+                 {"chamfer edge: hole toward +Y", 0, -1}};
     for (const auto& e : edges) {
       c.push_back({e.name, false, {e.x, e.y, 1}, {e.x, e.y, 1}, {0, 0, -0.1}, 2, 4.0, false});
     }
-    const struct { const char* name; double rz, level; } corners[] = {
-        {"chamfer corners: twisted +Rz, light", 3, 2.0}, {"chamfer corners: twisted -Rz, light", -3, 2.0},
-        {"chamfer corners: twisted +Rz, firm", 3, 5.0}, {"chamfer corners: twisted -Rz, firm", -3, 5.0}};
+    const struct {
+      const char* name;
+      double rz, level;
+    } corners[] = {{"chamfer corners: twisted +Rz, light", 3, 2.0},
+                   {"chamfer corners: twisted -Rz, light", -3, 2.0},
+                   {"chamfer corners: twisted +Rz, firm", 3, 5.0},
+                   {"chamfer corners: twisted -Rz, firm", -3, 5.0}};
     for (const auto& k : corners) {
-      c.push_back({k.name, true, {0, 0, 1, 0, 0, k.rz}, {0, 0, 1, 0, 0, k.rz}, {0, 0, -0.1}, 2, k.level, false});
+      c.push_back({k.name,
+                   true,
+                   {0, 0, 1, 0, 0, k.rz},
+                   {0, 0, 1, 0, 0, k.rz},
+                   {0, 0, -0.1},
+                   2,
+                   k.level,
+                   false});
     }
   }
   return c;
@@ -136,7 +181,8 @@ int run_teach(const TeachOptions& o, std::ostream& log) {
     const Wrench6 tare = tare_in_free_space(sensor);
     const Wrench6 pattern = steady_pattern(sensor, *r, tare);
     int dominant = 0;
-    for (int k = 0; k < 6; ++k) dominant = std::abs(pattern[k]) > std::abs(pattern[dominant]) ? k : dominant;
+    for (int k = 0; k < 6; ++k)
+      dominant = std::abs(pattern[k]) > std::abs(pattern[dominant]) ? k : dominant;
     if (t.level > 0.0 && dominant != t.component) {
       throw ConfigError("teach " + t.name + ": component " + std::to_string(dominant) +
                         " dominates, not " + std::to_string(t.component));
@@ -173,9 +219,10 @@ int run_teach(const TeachOptions& o, std::ostream& log) {
     log << line;
   }
   const std::string header =
-      "RAC knowledge base: PKB" + std::string(o.prime ? "'" : "") + " TAUGHT in the simulated cell by\n" +
-      "`cellsim teach --parts " + o.parts + (o.prime ? " --prime" : "") + " --seed " +
-      std::to_string(o.seed) + "` (io/sim/teach_command.hpp: press, settle, pick the\n" +
+      "RAC knowledge base: PKB" + std::string(o.prime ? "'" : "") +
+      " TAUGHT in the simulated cell by\n" + "`cellsim teach --parts " + o.parts +
+      (o.prime ? " --prime" : "") + " --seed " + std::to_string(o.seed) +
+      "` (io/sim/teach_command.hpp: press, settle, pick the\n" +
       "relieving motion by trial). Wrench: what the environment exerts on the peg, tool frame,\n" +
       "about the tip; pressing down gives fz > 0.";
   nnc::save_knowledge_base(kb, o.out, header);

@@ -17,25 +17,42 @@ TEST(PumaMotion, MeanStepAndSpreadOverAThousandStepsMatchTheTable) {
     PumaMotion arm(config, 42 + k);
     PumaMotion::Vector6 step{};
     step[k] = k < 3 ? config.nominal_linear_step_mm : config.nominal_angular_step_deg;
-    double sum = 0, sum2 = 0, leak_max = 0, leak_sum = 0;
+    double sum = 0, sum2 = 0, leak_max = 0, leak_sum = 0, leak_abs = 0;
     constexpr int kSteps = 1000;
     for (int i = 0; i < kSteps; ++i) {
       const auto moved = arm.execute(step);  // same direction: no backlash
       sum += moved[k];
       sum2 += moved[k] * moved[k];
       const double leak = moved[config.axes[k].leak_axis] / moved[k];
-      leak_max = std::max(leak_max, leak);
+      leak_max = std::max(leak_max, std::abs(leak));
       leak_sum += leak;
+      leak_abs += std::abs(leak);
     }
     const double mean = sum / kSteps;
     const double sd = std::sqrt(sum2 / kSteps - mean * mean);
     EXPECT_NEAR(mean, config.axes[k].mean_step, 0.1 * config.axes[k].mean_step) << kAxis[k];
     EXPECT_NEAR(sd, config.axes[k].spread, 0.1 * config.axes[k].spread) << kAxis[k];
-    // The leak never exceeds BRIEF's worst case and is, on average, half of it.
+    // The leak never exceeds BRIEF's worst case, comes close to it, and has no bias.
     EXPECT_LE(leak_max, config.axes[k].leak_ratio + 1e-12) << kAxis[k];
-    EXPECT_NEAR(leak_sum / kSteps, 0.5 * config.axes[k].leak_ratio, 0.1 * config.axes[k].leak_ratio)
+    EXPECT_GT(leak_max, 0.95 * config.axes[k].leak_ratio) << kAxis[k];
+    EXPECT_NEAR(leak_abs / kSteps, 0.5 * config.axes[k].leak_ratio, 0.1 * config.axes[k].leak_ratio)
         << kAxis[k];
+    EXPECT_NEAR(leak_sum / kSteps, 0.0, 0.1 * config.axes[k].leak_ratio) << kAxis[k];
   }
+}
+
+TEST(PumaMotion, ASystematicLeakDriftsOneWay) {
+  PumaErrorConfig config;
+  config.systematic_leak = true;
+  config.leak_sign = -1.0;
+  PumaMotion arm(config, 9);
+  double x = 0.0;
+  for (int i = 0; i < 100; ++i) {
+    const double leak = arm.execute({0, 0, -0.4, 0, 0, 0})[0];
+    EXPECT_LE(leak, 0.0);
+    x += leak;
+  }
+  EXPECT_NEAR(x, -100 * 0.5 * 0.16 * 0.415, 0.15 * 100 * 0.5 * 0.16 * 0.415);
 }
 
 TEST(PumaMotion, AReversalLosesTheBacklash) {

@@ -1,0 +1,199 @@
+// The cellsim executable: `probe` output and errors, and `run` as a process with its ptys and
+// shared memory (the contract rt/cell/campaign/cellsim_process.hpp relies on).
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <sstream>
+#include <string>
+#include <thread>
+
+#include "io/jr3/mapping.hpp"
+#include "io/jr3/memory_map.hpp"
+#include "io/val/serial_line.hpp"
+#include "io/val/supervisor_terminal.hpp"
+#include "rt/core/shared_memory.hpp"
+#include "tests/support/temp_dir.hpp"
+
+namespace {
+
+struct Output {
+  int status = -1;
+  std::string text;
+};
+
+Output run(const std::string& args) {
+  const std::string cmd = (rac::test::bin_dir() / "cellsim").string() + " " + args + " 2>&1";
+  Output out;
+  FILE* p = ::popen(cmd.c_str(), "r");
+  if (p == nullptr) return out;
+  char buf[512];
+  while (std::fgets(buf, sizeof buf, p) != nullptr) out.text += buf;
+  const int rc = ::pclose(p);
+  out.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  return out;
+}
+
+std::map<std::string, std::string> key_values(const std::string& text) {
+  std::map<std::string, std::string> kv;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    const auto eq = line.find('=');
+    if (eq != std::string::npos) kv[line.substr(0, eq)] = line.substr(eq + 1);
+  }
+  return kv;
+}
+
+const std::string kConfig = " --config-dir " + (rac::test::source_dir() / "config").string();
+
+TEST(CellsimProbe, PrintsBareKeyValueLinesForTheChamfer) {
+  const auto out = run("probe --parts circular-chamfered --pose -1,0,-3.5,0,0,0" + kConfig);
+  ASSERT_EQ(out.status, 0) << out.text;
+  auto kv = key_values(out.text);
+  for (const char* key : {"fx", "fy", "fz", "mx", "my", "mz", "state", "depth_mm", "ax", "ay", "az",
+                          "arx", "ary", "arz"}) {
+    ASSERT_TRUE(kv.count(key)) << key << "\n" << out.text;
+  }
+  EXPECT_EQ(kv["state"], "chamfer");
+  EXPECT_GT(std::stod(kv["fx"]), 0.0);  // pushed toward the hole's centre
+  EXPECT_GT(std::stod(kv["fz"]), 0.0);  // pressing down
+  EXPECT_GT(std::stod(kv["my"]), 0.0);  // contact at -X pushing up: My = -x Fz > 0
+}
+
+TEST(CellsimProbe, FreeSpaceIsAllZero) {
+  const auto out = run("probe --parts square-chamferless --pose 5,5,3,0,0,10" + kConfig);
+  ASSERT_EQ(out.status, 0) << out.text;
+  auto kv = key_values(out.text);
+  EXPECT_EQ(kv["state"], "free");
+  EXPECT_EQ(kv["fz"], "0.0000");
+  EXPECT_EQ(kv["arz"], "10.0000");
+}
+
+TEST(CellsimProbe, BadInputIsNamed) {
+  auto out = run("probe --parts circular-chamfered --pose 1,2,x,0,0,0" + kConfig);
+  EXPECT_EQ(out.status, 2);
+  EXPECT_NE(out.text.find("field z"), std::string::npos) << out.text;
+  out = run("probe --parts circular-chamfered --pose 1,2,3" + kConfig);
+  EXPECT_EQ(out.status, 2);
+  EXPECT_NE(out.text.find("6 comma-separated"), std::string::npos) << out.text;
+  out = run("probe --parts ../etc --pose 0,0,0,0,0,0" + kConfig);
+  EXPECT_EQ(out.status, 2);
+  EXPECT_NE(out.text.find("expected [a-z0-9-]+"), std::string::npos) << out.text;
+  rac::test::TempDir dir;
+  std::filesystem::create_directories(dir / "cell");
+  std::FILE* f = std::fopen((dir / "cell" / "bad.toml").c_str(), "w");
+  std::fputs("[peg]\nsection = \"hexagon\"\n", f);
+  std::fclose(f);
+  out = run("probe --parts bad --pose 0,0,0,0,0,0 --config-dir " + dir.path().string());
+  EXPECT_EQ(out.status, 2);
+  EXPECT_NE(out.text.find("[peg] section = \"hexagon\""), std::string::npos) << out.text;
+}
+
+// A running cellsim: started with pipes, announced links parsed, stopped by closing stdin.
+class CellsimRun : public ::testing::Test {
+ protected:
+  void start(const std::string& extra) {
+    int in_pipe[2], out_pipe[2];
+    ASSERT_EQ(::pipe(in_pipe), 0);
+    ASSERT_EQ(::pipe(out_pipe), 0);
+    jr3_ = rac::rt::unique_shm_name("test-cellsim-jr3");
+    const std::string cmd = (rac::test::bin_dir() / "cellsim").string() +
+                            " run --calibrated --seed 4 --jr3-shm " + jr3_ + kConfig + extra;
+    pid_ = ::fork();
+    ASSERT_GE(pid_, 0);
+    if (pid_ == 0) {
+      ::dup2(in_pipe[0], 0);
+      ::dup2(out_pipe[1], 1);
+      ::close(in_pipe[1]);
+      ::close(out_pipe[0]);
+      ::execl("/bin/sh", "sh", "-c", ("exec " + cmd).c_str(), nullptr);
+      ::_exit(127);
+    }
+    ::close(in_pipe[0]);
+    ::close(out_pipe[1]);
+    stdin_ = in_pipe[1];
+    stdout_ = out_pipe[0];
+    std::string buffer;
+    for (int polls = 0; polls < 200 && buffer.find("ready\n") == std::string::npos; ++polls) {
+      pollfd p{stdout_, POLLIN, 0};
+      if (::poll(&p, 1, 50) <= 0) continue;
+      char chunk[1024];
+      const ssize_t n = ::read(stdout_, chunk, sizeof chunk);
+      if (n <= 0) break;
+      buffer.append(chunk, static_cast<std::size_t>(n));
+    }
+    ASSERT_NE(buffer.find("ready\n"), std::string::npos) << buffer;
+    links_ = key_values(buffer);
+  }
+  void TearDown() override {
+    if (stdin_ >= 0) ::close(stdin_);  // cellsim ends when its parent's pipe closes
+    if (pid_ > 0) {
+      int status = 0;
+      for (int i = 0; i < 100 && ::waitpid(pid_, &status, WNOHANG) == 0; ++i) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      }
+      if (::waitpid(pid_, &status, WNOHANG) == 0) {
+        ::kill(pid_, SIGKILL);
+        ::waitpid(pid_, &status, 0);
+        ADD_FAILURE() << "cellsim did not stop when its stdin closed";
+      }
+    }
+    if (stdout_ >= 0) ::close(stdout_);
+  }
+  pid_t pid_ = -1;
+  int stdin_ = -1, stdout_ = -1;
+  std::string jr3_;
+  std::map<std::string, std::string> links_;
+};
+
+TEST_F(CellsimRun, AnnouncesItsLinksServesTheSupervisorLineAndFeedsTheJr3) {
+  start(" --clock real --parts circular-chamfered");
+  ASSERT_EQ(links_["jr3"], jr3_);
+  ASSERT_TRUE(links_.count("alter"));
+  ASSERT_TRUE(links_.count("supervisor"));
+  EXPECT_FALSE(links_.count("clock"));  // real time: no lock-step clock
+
+  rac::val::SupervisorTerminal terminal(rac::val::SerialLine::open({links_["supervisor"], 9600}));
+  auto r = terminal.execute("PLACE 30 0 0");
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_EQ(r.lines.at(0), "Placed at 30.000 0.000 0.000");
+  r = terminal.execute("PARTS nowhere");
+  EXPECT_FALSE(r.ok);
+  r = terminal.execute("TRUTH");
+  ASSERT_TRUE(r.ok);
+  EXPECT_NE(r.lines.at(0).find("state=free"), std::string::npos) << r.lines.at(0);
+  r = terminal.execute("WHERE");  // VAL's own command, VAL's belief: the nominal start
+  ASSERT_TRUE(r.ok);
+  EXPECT_NE(r.lines.at(1).find("8.00"), std::string::npos) << r.lines.at(1);
+
+  // The DSP runs: count1 advances and filter 0 reads the load's weight (not tared).
+  auto area = rac::jr3::open_sim_area(jr3_);
+  const auto c0 = area.area.load(rac::jr3::offset::count(1));
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  const auto c1 = area.area.load(rac::jr3::offset::count(1));
+  EXPECT_NE(c0, c1);
+  const double fz = area.area.load_signed(rac::jr3::offset::filter(0) + 2) * 50.0 / 16384.0;
+  EXPECT_NEAR(fz, -1.2, 0.2);
+}
+
+TEST_F(CellsimRun, LockStepMastersASimulatedClock) {
+  start(" --clock sim --parts square-chamfered --clock-shm " +
+        rac::rt::unique_shm_name("test-cellsim-clock"));
+  ASSERT_TRUE(links_.count("clock"));
+  rac::val::SupervisorTerminal terminal(rac::val::SerialLine::open({links_["supervisor"], 9600}));
+  auto r = terminal.execute("PLACE 0 0 1");
+  ASSERT_TRUE(r.ok) << r.error;
+  auto area = rac::jr3::open_sim_area(jr3_);
+  const auto c0 = area.area.load(rac::jr3::offset::count(1));
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  EXPECT_NE(area.area.load(rac::jr3::offset::count(1)), c0);
+}
+
+}  // namespace

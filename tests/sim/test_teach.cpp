@@ -1,0 +1,68 @@
+// `cellsim teach`: the PKB formed in the simulated cell, read back in the NNC's format.
+#include <gtest/gtest.h>
+
+#include <sstream>
+
+#include "io/sim/config_error.hpp"
+#include "io/sim/teach_command.hpp"
+#include "nnc/kb_file.hpp"
+#include "nnc/motion.hpp"
+#include "tests/support/temp_dir.hpp"
+
+namespace rac::sim {
+namespace {
+
+std::vector<std::string> taught_motions(const std::string& parts, bool prime,
+                                        nnc::KnowledgeBase* out) {
+  rac::test::TempDir dir;
+  TeachOptions o;
+  o.config_dir = rac::test::source_dir() / "config";
+  o.parts = parts;
+  o.prime = prime;
+  o.out = dir / "pkb.kb";
+  std::ostringstream log;
+  EXPECT_EQ(run_teach(o, log), 0);
+  nnc::KnowledgeBase kb = nnc::load_knowledge_base(o.out);
+  std::vector<std::string> motions;
+  for (const auto& p : kb.pairs()) motions.emplace_back(nnc::to_string(p.motion));
+  if (out != nullptr) *out = kb;
+  return motions;
+}
+
+TEST(Teach, ChamferlessPartsGiveThe12PrimitivesAndThe4RimPairs) {
+  nnc::KnowledgeBase kb;
+  const auto motions = taught_motions("circular-chamferless", false, &kb);
+  const std::vector<std::string> expected{"Z-",  "Z+",  "X-",  "X+",  "Y-", "Y+", "Rx-", "Rx+",
+                                          "Ry-", "Ry+", "Rz-", "Rz+", "X-", "X+", "Y-",  "Y+"};
+  EXPECT_EQ(motions, expected);
+  // Each taught motion moves the way the environment pushes (the sign convention): the
+  // dominant component of the wall and tilt patterns has the motion's sign.
+  for (std::size_t i = 2; i < 12; ++i) {
+    const auto& p = kb.pairs()[i];
+    const int component = static_cast<int>(p.motion) / 2;  // X± Y± Z± Rx± Ry± Rz± = fx..mz
+    const bool plus = static_cast<int>(p.motion) % 2 == 0;
+    EXPECT_EQ(p.pattern[component] > 0.5, plus) << i;
+  }
+}
+
+TEST(Teach, ChamferedPrimeAddsTheEightChamferPairs) {
+  const auto motions = taught_motions("square-chamfered", true, nullptr);
+  ASSERT_EQ(motions.size(), 20u);
+  const std::vector<std::string> chamfer(motions.begin() + 12, motions.end());
+  const std::vector<std::string> expected{"X-", "X+", "Y-", "Y+", "Rz-", "Rz+", "Rz-", "Rz+"};
+  EXPECT_EQ(chamfer, expected);
+}
+
+TEST(Teach, PrimeNeedsChamferedParts) {
+  rac::test::TempDir dir;
+  TeachOptions o;
+  o.config_dir = rac::test::source_dir() / "config";
+  o.parts = "square-chamferless";
+  o.prime = true;
+  o.out = dir / "x.kb";
+  std::ostringstream log;
+  EXPECT_THROW(run_teach(o, log), ConfigError);
+}
+
+}  // namespace
+}  // namespace rac::sim
