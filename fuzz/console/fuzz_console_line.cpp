@@ -106,6 +106,7 @@ bool answer(const FramedLine& line) {
 
 }  // namespace
 
+// NOLINTNEXTLINE(readability-identifier-naming): the name libFuzzer calls
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   LineFramer framer;
   const std::string_view bytes(reinterpret_cast<const char*>(data), size);

@@ -22,7 +22,7 @@ using TcpSocket = asio::ip::tcp::socket;
 
 asio::ip::address loopback_address(const TcpListenerConfig& tcp) {
   boost::system::error_code ec;
-  const auto address = asio::ip::make_address(tcp.address, ec);
+  auto address = asio::ip::make_address(tcp.address, ec);
   if (ec) throw ConsoleError("console tcp.address '" + tcp.address + "': not an IP address");
   if (!address.is_loopback()) {
     throw ConsoleError("console tcp.address '" + tcp.address +

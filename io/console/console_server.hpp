@@ -46,7 +46,7 @@ struct TcpListenerConfig {
 
 inline constexpr std::size_t kMinTokenBytes = 16;
 /// Longest reply or event line sent [bytes]; longer handler text is cut and marked.
-inline constexpr std::size_t kMaxReplyBytes = 16 * 1024;
+inline constexpr std::size_t kMaxReplyBytes = std::size_t{16} * 1024;
 
 struct ServerConfig {
   std::filesystem::path socket_path = default_socket_path();
@@ -55,7 +55,7 @@ struct ServerConfig {
   /// Connections served at once; one more is told "ERR busy" and closed.
   std::size_t max_clients = 16;
   /// Bytes queued for one client that it has not read yet [bytes]; >= 2 * kMaxReplyBytes.
-  std::size_t max_output_bytes = 256 * 1024;
+  std::size_t max_output_bytes = std::size_t{256} * 1024;
   /// A handler that runs longer than this [ns] (measured on rt::real_clock()) is logged with
   /// its command's name: it held up every client, and its work belongs in a JobRunner.
   rt::Nanos handler_budget = 10 * rt::kNanosPerMilli;

@@ -26,7 +26,7 @@ bool JobRunner::try_start(std::string topic, Work work) {
       std::jthread([this, topic = std::move(topic), work = std::move(work)](std::stop_token stop) {
         std::string outcome;
         try {
-          outcome = "done " + work(stop);
+          outcome = "done " + work(std::move(stop));
         } catch (const std::exception& e) {
           outcome = std::string("failed ") + e.what();
         } catch (...) {

@@ -94,14 +94,15 @@ CommandRegistry make_test_registry(TestCell& cell) {
                       [](const CommandCall&) { return Reply::success("one\ntwo\r\nthree"); });
   registry.add_simple(
       "slow", "a job that runs until the test releases it", [&cell](const CommandCall&) {
-        return start_job(*cell.jobs, "slow", [&cell](std::stop_token stop) {
+        return start_job(*cell.jobs, "slow", [&cell](const std::stop_token& stop) {
           std::unique_lock lock(cell.slow_mutex);
           cell.slow_released.wait(lock, stop, [&cell] { return cell.slow_release; });
           return std::string("finished");
         });
       });
   registry.add_simple("tick", "a job that ends at once", [&cell](const CommandCall&) {
-    return start_job(*cell.jobs, "tick", [](std::stop_token) { return std::string("ticked"); });
+    return start_job(*cell.jobs, "tick",
+                     [](const std::stop_token&) { return std::string("ticked"); });
   });
   return registry;
 }

@@ -19,69 +19,69 @@ std::string wire(const CommandRegistry& registry, std::string_view line) {
 
 class CommandRegistryTest : public ::testing::Test {
  protected:
-  test::TestCell cell;
-  CommandRegistry registry = test::make_test_registry(cell);
+  test::TestCell cell_;
+  CommandRegistry registry_ = test::make_test_registry(cell_);
 };
 
 TEST_F(CommandRegistryTest, RunsAHandlerWithItsValidatedArguments) {
-  EXPECT_EQ(wire(registry, "status"), "OK state=idle");
-  EXPECT_EQ(wire(registry, "place -2.5 -2.5 0"), "OK placed -2.5 -2.5 0");
-  EXPECT_EQ(wire(registry, "learn start"), "OK learning start");
-  EXPECT_EQ(cell.place_calls, 1);
-  EXPECT_EQ(cell.learn_calls, 1);
+  EXPECT_EQ(wire(registry_, "status"), "OK state=idle");
+  EXPECT_EQ(wire(registry_, "place -2.5 -2.5 0"), "OK placed -2.5 -2.5 0");
+  EXPECT_EQ(wire(registry_, "learn start"), "OK learning start");
+  EXPECT_EQ(cell_.place_calls, 1);
+  EXPECT_EQ(cell_.learn_calls, 1);
 }
 
 TEST_F(CommandRegistryTest, UnknownCommandsAreNamed) {
-  EXPECT_EQ(wire(registry, "Status"),
+  EXPECT_EQ(wire(registry_, "Status"),
             "ERR unknown-command 'Status' is not a command; 'help' lists them");
 }
 
 TEST_F(CommandRegistryTest, WrongArgumentCountsAreRefusedBeforeTheHandler) {
-  EXPECT_EQ(wire(registry, "place 1 2"),
+  EXPECT_EQ(wire(registry_, "place 1 2"),
             "ERR bad-arguments place takes 3 argument(s), got 2; usage: place dx dy drz");
-  EXPECT_EQ(wire(registry, "status now"),
+  EXPECT_EQ(wire(registry_, "status now"),
             "ERR bad-arguments status takes 0 argument(s), got 1; usage: status");
-  EXPECT_EQ(wire(registry, "echo 1 2 3 4 5 6 7 8 9"),
+  EXPECT_EQ(wire(registry_, "echo 1 2 3 4 5 6 7 8 9"),
             "ERR bad-arguments echo takes 0..8 argument(s), got 9; usage: echo [word] [word] "
             "[word] [word] [word] [word] [word] [word]");
-  EXPECT_EQ(cell.place_calls, 0);
+  EXPECT_EQ(cell_.place_calls, 0);
 }
 
 TEST_F(CommandRegistryTest, ArgumentsFailingTheirChecksAreRefusedWithTheReason) {
-  EXPECT_EQ(wire(registry, "place 1 x 0"),
+  EXPECT_EQ(wire(registry_, "place 1 x 0"),
             "ERR bad-arguments place: argument 2 (dy) 'x' not a number");
-  EXPECT_EQ(wire(registry, "place 1 2 200"),
+  EXPECT_EQ(wire(registry_, "place 1 2 200"),
             "ERR bad-arguments place: argument 3 (drz) '200' out of range [-180, 180]");
-  EXPECT_EQ(wire(registry, "place nan 0 0"),
+  EXPECT_EQ(wire(registry_, "place nan 0 0"),
             "ERR bad-arguments place: argument 1 (dx) 'nan' not a number");
-  EXPECT_EQ(wire(registry, "place 1e400 0 0"),
+  EXPECT_EQ(wire(registry_, "place 1e400 0 0"),
             "ERR bad-arguments place: argument 1 (dx) '1e400' not a number");
-  EXPECT_EQ(wire(registry, "learn maybe"),
+  EXPECT_EQ(wire(registry_, "learn maybe"),
             "ERR bad-arguments learn: argument 1 (on|off|start|stop) 'maybe' must be one of "
             "on|off|start|stop");
-  EXPECT_EQ(wire(registry, "kb load ''"),
+  EXPECT_EQ(wire(registry_, "kb load ''"),
             "ERR bad-arguments kb load: argument 1 (FILE) '' must not be empty");
-  EXPECT_EQ(cell.place_calls, 0);
-  EXPECT_EQ(cell.learn_calls, 0);
+  EXPECT_EQ(cell_.place_calls, 0);
+  EXPECT_EQ(cell_.learn_calls, 0);
 }
 
 TEST_F(CommandRegistryTest, GroupsNameTheirSubcommands) {
-  EXPECT_EQ(wire(registry, "kb"), "ERR bad-arguments kb needs a subcommand: load|save|show");
-  EXPECT_EQ(wire(registry, "kb frob"),
+  EXPECT_EQ(wire(registry_, "kb"), "ERR bad-arguments kb needs a subcommand: load|save|show");
+  EXPECT_EQ(wire(registry_, "kb frob"),
             "ERR bad-arguments kb: unknown subcommand 'frob' (load|save|show)");
-  EXPECT_EQ(wire(registry, "kb save \"/tmp/a b.ekb\""), "OK saved /tmp/a b.ekb");
-  EXPECT_EQ(wire(registry, "kb show"), "OK patterns=0");
+  EXPECT_EQ(wire(registry_, "kb save \"/tmp/a b.ekb\""), "OK saved /tmp/a b.ekb");
+  EXPECT_EQ(wire(registry_, "kb show"), "OK patterns=0");
 }
 
 TEST_F(CommandRegistryTest, AThrowingHandlerBecomesErrFailed) {
-  EXPECT_EQ(wire(registry, "boom"), "ERR failed boom: sensor on fire");
+  EXPECT_EQ(wire(registry_, "boom"), "ERR failed boom: sensor on fire");
 }
 
 TEST_F(CommandRegistryTest, UsageListsOptionalArgumentsInBrackets) {
-  EXPECT_EQ(CommandRegistry::usage(*registry.find("place")), "place dx dy drz");
-  EXPECT_EQ(CommandRegistry::usage(*registry.find("kb load")), "kb load FILE");
-  EXPECT_TRUE(registry.is_group("kb"));
-  EXPECT_FALSE(registry.is_group("k"));
+  EXPECT_EQ(CommandRegistry::usage(*registry_.find("place")), "place dx dy drz");
+  EXPECT_EQ(CommandRegistry::usage(*registry_.find("kb load")), "kb load FILE");
+  EXPECT_TRUE(registry_.is_group("kb"));
+  EXPECT_FALSE(registry_.is_group("k"));
 }
 
 TEST(CommandRegistry, RefusesInconsistentRegistrations) {

@@ -14,60 +14,60 @@ namespace {
 
 class ConsoleServerTest : public ::testing::Test {
  protected:
-  ServerUnderTest cell_server;
-  ClientConnection client = greeted(cell_server.socket);
+  ServerUnderTest cell_server_;
+  ClientConnection client_ = greeted(cell_server_.socket);
 };
 
 TEST_F(ConsoleServerTest, GreetsWithABannerNamingTheProtocol) {
-  auto other = ClientConnection::connect_unix(cell_server.socket);
+  auto other = ClientConnection::connect_unix(cell_server_.socket);
   const auto banner = other.read_line();
   ASSERT_TRUE(banner);
   EXPECT_EQ(*banner, "RAC rac console protocol 1; one command per line, 'help' lists them");
 }
 
 TEST_F(ConsoleServerTest, AnswersEachCommandWithOneOkOrErrLine) {
-  EXPECT_EQ(ask(client, "status"), "OK state=idle");
-  EXPECT_EQ(ask(client, "place -0.8 -0.4 0"), "OK placed -0.8 -0.4 0");
-  EXPECT_EQ(ask(client, "frobnicate"),
+  EXPECT_EQ(ask(client_, "status"), "OK state=idle");
+  EXPECT_EQ(ask(client_, "place -0.8 -0.4 0"), "OK placed -0.8 -0.4 0");
+  EXPECT_EQ(ask(client_, "frobnicate"),
             "ERR unknown-command 'frobnicate' is not a command; 'help' lists them");
-  EXPECT_EQ(ask(client, "learn sideways"),
+  EXPECT_EQ(ask(client_, "learn sideways"),
             "ERR bad-arguments learn: argument 1 (on|off|start|stop) 'sideways' must be one of "
             "on|off|start|stop");
-  EXPECT_EQ(ask(client, "boom"), "ERR failed boom: sensor on fire");
-  EXPECT_EQ(ask(client, "multiline"), "OK one?two??three");
-  EXPECT_EQ(cell_server.cell.place_calls, 1);
+  EXPECT_EQ(ask(client_, "boom"), "ERR failed boom: sensor on fire");
+  EXPECT_EQ(ask(client_, "multiline"), "OK one?two??three");
+  EXPECT_EQ(cell_server_.cell.place_calls, 1);
 }
 
 TEST_F(ConsoleServerTest, AcceptsCrLfAndPipelinedLinesInOrder) {
-  EXPECT_TRUE(client.send_raw("status\r\necho a\necho \"b c\"\n"));
-  EXPECT_EQ(client.read_line(), "OK state=idle");
-  EXPECT_EQ(client.read_line(), "OK <a>");
-  EXPECT_EQ(client.read_line(), "OK <b c>");
+  EXPECT_TRUE(client_.send_raw("status\r\necho a\necho \"b c\"\n"));
+  EXPECT_EQ(client_.read_line(), "OK state=idle");
+  EXPECT_EQ(client_.read_line(), "OK <a>");
+  EXPECT_EQ(client_.read_line(), "OK <b c>");
 }
 
 TEST_F(ConsoleServerTest, IgnoresEmptyBlankAndCommentLines) {
-  EXPECT_EQ(ask_raw(client, "\n\r\n \t \n# a comment\nstatus\n"), "OK state=idle");
+  EXPECT_EQ(ask_raw(client_, "\n\r\n \t \n# a comment\nstatus\n"), "OK state=idle");
 }
 
 TEST_F(ConsoleServerTest, RefusesALineOverTheLimitOnceAndRecovers) {
   const std::string at_limit = "echo " + std::string(kMaxLineBytes - 5, 'x');
-  EXPECT_EQ(ask(client, at_limit), "OK <" + std::string(kMaxLineBytes - 5, 'x') + ">");
-  EXPECT_EQ(ask(client, at_limit + "y"), "ERR line-too-long line of 257 bytes; the limit is 256");
-  EXPECT_EQ(ask(client, "place " + std::string(100000, '1')),
+  EXPECT_EQ(ask(client_, at_limit), "OK <" + std::string(kMaxLineBytes - 5, 'x') + ">");
+  EXPECT_EQ(ask(client_, at_limit + "y"), "ERR line-too-long line of 257 bytes; the limit is 256");
+  EXPECT_EQ(ask(client_, "place " + std::string(100000, '1')),
             "ERR line-too-long line of 100006 bytes; the limit is 256");
-  EXPECT_EQ(ask(client, "status"), "OK state=idle");
-  EXPECT_EQ(cell_server.cell.place_calls, 0);
+  EXPECT_EQ(ask(client_, "status"), "OK state=idle");
+  EXPECT_EQ(cell_server_.cell.place_calls, 0);
 }
 
 TEST_F(ConsoleServerTest, RefusesBinaryBytesNamingTheFirstOne) {
-  EXPECT_EQ(ask_raw(client, std::string("place 1 2 3\0\n", 13)),
+  EXPECT_EQ(ask_raw(client_, std::string("place 1 2 3\0\n", 13)),
             "ERR bad-bytes byte 0x00 at offset 11 is not printable ASCII");
-  EXPECT_EQ(ask(client, "status\x7f"),
+  EXPECT_EQ(ask(client_, "status\x7f"),
             "ERR bad-bytes byte 0x7F at offset 6 is not printable ASCII");
-  EXPECT_EQ(ask(client, "echo caf\xc3\xa9"),
+  EXPECT_EQ(ask(client_, "echo caf\xc3\xa9"),
             "ERR bad-bytes byte 0xC3 at offset 8 is not printable ASCII");
-  EXPECT_EQ(ask(client, "\x1b[A"), "ERR bad-bytes byte 0x1B at offset 0 is not printable ASCII");
-  EXPECT_EQ(cell_server.cell.place_calls, 0);
+  EXPECT_EQ(ask(client_, "\x1b[A"), "ERR bad-bytes byte 0x1B at offset 0 is not printable ASCII");
+  EXPECT_EQ(cell_server_.cell.place_calls, 0);
 }
 
 TEST_F(ConsoleServerTest, AnswersEveryLineOfRandomGarbageWithErrAndChangesNothing) {
@@ -84,51 +84,52 @@ TEST_F(ConsoleServerTest, AnswersEveryLineOfRandomGarbageWithErrAndChangesNothin
     if (expects_reply(std::string_view(garbage).substr(start, end - start))) ++expected_replies;
   }
   ASSERT_GT(expected_replies, 10u);
-  ASSERT_TRUE(client.send_raw(garbage));
+  ASSERT_TRUE(client_.send_raw(garbage));
   for (std::size_t i = 0; i < expected_replies; ++i) {
-    const auto reply = client.read_line();
+    const auto reply = client_.read_line();
     ASSERT_TRUE(reply);
     EXPECT_EQ(classify_server_line(*reply), ServerLineKind::kErr) << *reply;
   }
-  EXPECT_EQ(ask(client, "status"), "OK state=idle");
-  EXPECT_EQ(cell_server.cell.place_calls + cell_server.cell.learn_calls, 0);
+  EXPECT_EQ(ask(client_, "status"), "OK state=idle");
+  EXPECT_EQ(cell_server_.cell.place_calls + cell_server_.cell.learn_calls, 0);
 }
 
 TEST_F(ConsoleServerTest, RefusesBadQuotingAndTooManyWords) {
-  EXPECT_EQ(ask(client, "kb load \"half"), "ERR bad-arguments unterminated \" quote");
-  EXPECT_EQ(ask(client, "echo 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16"),
+  EXPECT_EQ(ask(client_, "kb load \"half"), "ERR bad-arguments unterminated \" quote");
+  EXPECT_EQ(ask(client_, "echo 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16"),
             "ERR bad-arguments more than 16 words");
 }
 
 TEST_F(ConsoleServerTest, HelpListsEveryCommandWithItsUsage) {
-  const std::string help = ask(client, "help");
+  const std::string help = ask(client_, "help");
   for (const char* usage : {"status -- print the state", "place dx dy drz -- ", "kb load FILE -- ",
                             "kb show -- ", "learn on|off|start|stop -- ", "subscribe [topic...]",
                             "help [command]", "quit -- close this connection"}) {
     EXPECT_NE(help.find(usage), std::string::npos) << usage << " in " << help;
   }
   EXPECT_EQ(help.rfind("OK ", 0), 0u);
-  EXPECT_EQ(ask(client, "help place"), "OK place dx dy drz -- reposition the peg [mm, mm, deg]");
-  EXPECT_EQ(ask(client, "help kb"),
+  EXPECT_EQ(ask(client_, "help place"), "OK place dx dy drz -- reposition the peg [mm, mm, deg]");
+  EXPECT_EQ(ask(client_, "help kb"),
             "OK kb load FILE -- load the knowledge base; kb save FILE -- save the knowledge base; "
             "kb show -- summarise the knowledge base");
-  EXPECT_EQ(ask(client, "help nothing"),
+  EXPECT_EQ(ask(client_, "help nothing"),
             "ERR unknown-command 'nothing' is not a command; 'help' lists them");
 }
 
 TEST_F(ConsoleServerTest, QuitSaysByeAndCloses) {
-  EXPECT_EQ(ask(client, "quit"), "OK bye");
-  EXPECT_FALSE(client.read_line());
-  EXPECT_FALSE(client.send_line("status"));  // the peer is gone: EPIPE
+  EXPECT_EQ(ask(client_, "quit"), "OK bye");
+  EXPECT_FALSE(client_.read_line());
+  EXPECT_FALSE(client_.send_line("status"));  // the peer is gone: EPIPE
 }
 
 TEST_F(ConsoleServerTest, AuthOnTheUnixSocketIsNotNeeded) {
-  EXPECT_EQ(ask(client, "auth sometoken"), "ERR not-allowed already authenticated");
+  EXPECT_EQ(ask(client_, "auth sometoken"), "ERR not-allowed already authenticated");
 }
 
 TEST_F(ConsoleServerTest, ServesSeveralClientsEachWithItsOwnReplies) {
   std::vector<ClientConnection> clients;
-  for (int i = 0; i < 8; ++i) clients.push_back(greeted(cell_server.socket));
+  clients.reserve(8);
+  for (int i = 0; i < 8; ++i) clients.push_back(greeted(cell_server_.socket));
   for (int round = 0; round < 3; ++round) {
     for (std::size_t i = 0; i < clients.size(); ++i) {
       ASSERT_TRUE(
@@ -139,34 +140,34 @@ TEST_F(ConsoleServerTest, ServesSeveralClientsEachWithItsOwnReplies) {
                 "OK <c" + std::to_string(i) + "><r" + std::to_string(round) + ">");
     }
   }
-  EXPECT_EQ(cell_server.server->client_count(), 9u);
+  EXPECT_EQ(cell_server_.server->client_count(), 9u);
 }
 
 TEST_F(ConsoleServerTest, EventsReachOnlySubscribedClients) {
-  auto other = greeted(cell_server.socket);
-  EXPECT_EQ(ask(client, "subscribe insert"), "OK subscribed to insert");
-  EXPECT_EQ(ask(client, "subscribe campaign"), "OK subscribed to campaign insert");
-  cell_server.server->publish_event("insert", "done ok depth=12.0");
-  cell_server.server->publish_event("bias", "moved 0.4 lb");
-  EXPECT_EQ(client.read_line(), "EVENT insert done ok depth=12.0");
-  EXPECT_EQ(ask(other, "status"), "OK state=idle");   // the event did not go to `other`
-  EXPECT_EQ(ask(client, "status"), "OK state=idle");  // nor the bias event to `client`
-  EXPECT_EQ(ask(client, "unsubscribe insert"), "OK subscribed to campaign");
+  auto other = greeted(cell_server_.socket);
+  EXPECT_EQ(ask(client_, "subscribe insert"), "OK subscribed to insert");
+  EXPECT_EQ(ask(client_, "subscribe campaign"), "OK subscribed to campaign insert");
+  cell_server_.server->publish_event("insert", "done ok depth=12.0");
+  cell_server_.server->publish_event("bias", "moved 0.4 lb");
+  EXPECT_EQ(client_.read_line(), "EVENT insert done ok depth=12.0");
+  EXPECT_EQ(ask(other, "status"), "OK state=idle");    // the event did not go to `other`
+  EXPECT_EQ(ask(client_, "status"), "OK state=idle");  // nor the bias event to `client_`
+  EXPECT_EQ(ask(client_, "unsubscribe insert"), "OK subscribed to campaign");
   EXPECT_EQ(ask(other, "subscribe"), "OK subscribed to all events");
-  cell_server.server->publish_event("bias", "moved 0.5 lb");
+  cell_server_.server->publish_event("bias", "moved 0.5 lb");
   EXPECT_EQ(other.read_line(), "EVENT bias moved 0.5 lb");
 }
 
 TEST_F(ConsoleServerTest, LongCommandsStartAJobAndReportByEvent) {
-  EXPECT_EQ(ask(client, "subscribe slow"), "OK subscribed to slow");
-  EXPECT_EQ(ask(client, "slow"), "OK started slow");
-  auto other = greeted(cell_server.socket);
+  EXPECT_EQ(ask(client_, "subscribe slow"), "OK subscribed to slow");
+  EXPECT_EQ(ask(client_, "slow"), "OK started slow");
+  auto other = greeted(cell_server_.socket);
   EXPECT_EQ(ask(other, "slow"), "ERR busy slow is running");
   EXPECT_EQ(ask(other, "tick"), "ERR busy slow is running");
   EXPECT_EQ(ask(other, "status"), "OK state=idle");  // the server is not held up by the job
-  cell_server.cell.release_slow();
-  EXPECT_EQ(client.read_line(), "EVENT slow done finished");
-  EXPECT_EQ(ask(client, "tick"), "OK started tick");
+  cell_server_.cell.release_slow();
+  EXPECT_EQ(client_.read_line(), "EVENT slow done finished");
+  EXPECT_EQ(ask(client_, "tick"), "OK started tick");
 }
 
 TEST(ConsoleServerLimits, TellsTheClientOverTheLimitItIsBusy) {

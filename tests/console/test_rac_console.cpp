@@ -74,11 +74,11 @@ ConsoleRun run_console(const std::vector<std::string>& args, const std::string& 
 
 class RacConsoleTest : public ::testing::Test {
  protected:
-  ServerUnderTest cell_server;
-  std::vector<std::string> socket_args{"--socket", cell_server.socket.string()};
+  ServerUnderTest cell_server_;
+  std::vector<std::string> socket_args_{"--socket", cell_server_.socket.string()};
 
   ConsoleRun pipe(const std::string& input, std::vector<std::string> extra = {}) {
-    std::vector<std::string> args = socket_args;
+    std::vector<std::string> args = socket_args_;
     args.insert(args.end(), extra.begin(), extra.end());
     return run_console(args, input);
   }

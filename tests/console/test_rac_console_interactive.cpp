@@ -80,6 +80,7 @@ pid_t spawn_on_terminal(const Terminal& terminal, const std::filesystem::path& s
       env_text.emplace_back(*e);
   }
   std::vector<char*> env;
+  env.reserve(env_text.size() + 1);
   for (auto& entry : env_text) env.push_back(entry.data());
   env.push_back(nullptr);
   const std::string program = (rac::test::bin_dir() / "rac-console").string();
