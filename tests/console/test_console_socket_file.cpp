@@ -66,6 +66,29 @@ TEST(ConsoleSocketFile, RemovesTheSocketFileOnStop) {
   cell_server.server->stop();  // idempotent
 }
 
+TEST(ConsoleSocketFile, StopClosesConnectedClientsAndALaterStartWorks) {
+  rac::test::TempDir dir;
+  LogCapture log;
+  const ServerConfig config = config_in(dir, log);
+  {
+    TestCell cell;
+    ConsoleServer server(config, make_test_registry(cell));
+    server.start();
+    auto client = greeted(config.socket_path);
+    ASSERT_TRUE(client.send_line("subscribe"));
+    ASSERT_TRUE(client.read_line());
+    server.stop();
+    EXPECT_FALSE(client.read_line());  // end of stream, not a hang
+    EXPECT_TRUE(log.contains("closed by server shutdown"));
+    server.publish_event("insert", "after stop");  // a no-op, not a crash
+  }
+  TestCell cell;
+  ConsoleServer again(config, make_test_registry(cell));
+  again.start();  // the path is free again (no stale file left behind)
+  auto client = greeted(config.socket_path);
+  EXPECT_EQ(ask(client, "status"), "OK state=idle");
+}
+
 TEST(ConsoleSocketFile, ReplacesAStaleSocketNobodyListensOn) {
   rac::test::TempDir dir;
   leave_stale_socket(dir / "console.sock");
