@@ -82,6 +82,24 @@ TEST(NncKbFile, SavingIntoAMissingDirectoryFailsAndNamesThePath) {
   }
 }
 
+TEST(NncKbFile, FailedRenameLeavesTheTargetAndNoTemporaryFile) {
+  // The last step of a save fails (the target name is a directory): the error names the
+  // path, the target is untouched and the fsync'ed temporary file is removed again.
+  const test::TempDir dir;
+  std::filesystem::create_directory(dir / "ekb.csv");
+  try {
+    save_knowledge_base(sample_kb(), dir / "ekb.csv");
+    FAIL() << "no error";
+  } catch (const KnowledgeBaseError& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot rename into place"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_TRUE(std::filesystem::is_directory(dir / "ekb.csv"));
+  int entries = 0;
+  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir.path())) ++entries;
+  EXPECT_EQ(entries, 1);
+}
+
 TEST(NncKbFile, FailedLoadLeavesTheLoadedKnowledgeAsItWas) {
   const test::TempDir dir;
   std::ofstream(dir / "broken.csv") << "format,rac-kb,1\n";
