@@ -53,6 +53,9 @@ void check_config(const ServerConfig& config) {
   if (config.tcp) {
     static_cast<void>(loopback_address(*config.tcp));
     check_token(config.tcp->token);
+    if (config.tcp->auth_timeout <= 0) {
+      throw ConsoleError("console tcp.auth_timeout: must be > 0 ns");
+    }
   }
 }
 

@@ -42,6 +42,9 @@ struct TcpListenerConfig {
   std::string address = "127.0.0.1";  ///< must be a loopback address (127.0.0.0/8 or ::1)
   std::uint16_t port = 0;             ///< 0 picks a free port (see ConsoleServer::tcp_port())
   std::string token;                  ///< >= kMinTokenBytes printable, no blanks; required
+  /// A TCP client that has not authenticated this long after connecting [ns] is told
+  /// "ERR unauthorised" and closed, so silent connections cannot hold client slots. > 0.
+  rt::Nanos auth_timeout = 10 * rt::kNanosPerSecond;
 };
 
 inline constexpr std::size_t kMinTokenBytes = 16;

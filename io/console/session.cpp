@@ -3,7 +3,9 @@
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/asio/local/stream_protocol.hpp>
 #include <boost/asio/read.hpp>
+#include <boost/asio/steady_timer.hpp>
 #include <boost/asio/write.hpp>
+#include <chrono>
 
 namespace rac::console {
 namespace {
@@ -32,7 +34,9 @@ template <class Socket>
 class SocketSession final : public Session {
  public:
   SocketSession(ServerCore& core, Socket socket, ClientId id, std::string peer, bool needs_auth)
-      : Session(core, id, std::move(peer), needs_auth), socket_(std::move(socket)) {}
+      : Session(core, id, std::move(peer), needs_auth),
+        socket_(std::move(socket)),
+        auth_timer_(socket_.get_executor()) {}
 
  private:
   void async_read(char* data, std::size_t size) override {
@@ -49,13 +53,23 @@ class SocketSession final : public Session {
           static_cast<SocketSession&>(*self).on_written(ec);
         });
   }
+  // Asio's timer is the server thread's only timer; it measures the same CLOCK_MONOTONIC as
+  // rt::RealClock.
+  void start_auth_timer(rt::Nanos timeout) override {
+    auth_timer_.expires_after(std::chrono::nanoseconds(timeout));
+    auth_timer_.async_wait([self = shared_from_this()](const boost::system::error_code& ec) {
+      static_cast<SocketSession&>(*self).on_auth_deadline(ec);
+    });
+  }
   void close_socket() noexcept override {
+    auth_timer_.cancel();
     boost::system::error_code ignored;
     socket_.shutdown(Socket::shutdown_both, ignored);
     socket_.close(ignored);
   }
 
   Socket socket_;
+  asio::steady_timer auth_timer_;
 };
 
 }  // namespace
@@ -70,7 +84,16 @@ void Session::start(const std::optional<Reply>& refusal) {
     return;
   }
   deliver(format_banner(core_.config.name, !authenticated_));
+  if (!authenticated_) start_auth_timer(core_.config.tcp->auth_timeout);
   read_more();
+}
+
+void Session::on_auth_deadline(const boost::system::error_code& ec) {
+  if (ec || authenticated_ || closing_ || closed_) return;
+  core_.log("console: client " + std::to_string(id_) + " (" + peer_ +
+            ") refused: no auth line in time");
+  deliver(format_reply(Reply::error(ErrorCode::kUnauthorised, "no 'auth <token>' line in time")));
+  close_after_flush();
 }
 
 void Session::read_more() {

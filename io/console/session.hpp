@@ -15,6 +15,7 @@
 
 #include "io/console/line_framer.hpp"
 #include "io/console/server_core.hpp"
+#include "rt/core/clock.hpp"
 
 namespace rac::console {
 
@@ -39,6 +40,9 @@ class Session : public std::enable_shared_from_this<Session> {
   virtual void async_read(char* data, std::size_t size) = 0;
   virtual void async_write_front(const std::string& line) = 0;
   virtual void close_socket() noexcept = 0;
+  /// Call on_auth_deadline() after `timeout` unless the socket is closed first.
+  virtual void start_auth_timer(rt::Nanos timeout) = 0;
+  void on_auth_deadline(const boost::system::error_code& ec);
   void on_read(const boost::system::error_code& ec, std::size_t bytes);
   void on_written(const boost::system::error_code& ec);
 

@@ -67,11 +67,17 @@ TEST(ConsoleTcp, RefusesAnyCommandBeforeAuthAndRunsNothing) {
   EXPECT_EQ(cell_server.cell.place_calls, 0);
 }
 
-TEST(ConsoleTcp, UnauthenticatedClientsGetNoEvents) {
-  ServerUnderTest cell_server(with_tcp());
-  auto client = tcp_greeted(cell_server.server->tcp_port());
-  cell_server.server->publish_event("insert", "done");
-  EXPECT_EQ(ask(client, "auth " + std::string(kToken)), "OK authenticated");
+TEST(ConsoleTcp, ClosesAClientThatNeverAuthenticates) {
+  ServerConfig config = with_tcp();
+  config.tcp->auth_timeout = 20 * rt::kNanosPerMilli;
+  config.max_clients = 1;
+  ServerUnderTest cell_server(config);
+  auto silent = tcp_greeted(cell_server.server->tcp_port());
+  EXPECT_EQ(silent.read_line(), "ERR unauthorised no 'auth <token>' line in time");
+  EXPECT_FALSE(silent.read_line());
+  EXPECT_TRUE(cell_server.log.wait_for("refused: no auth line in time"));
+  auto next = greeted(cell_server.socket);  // its slot is free again
+  EXPECT_EQ(ask(next, "status"), "OK state=idle");
 }
 
 TEST(ConsoleTcp, RefusesNonLoopbackAddressesAndWeakTokens) {
@@ -83,6 +89,9 @@ TEST(ConsoleTcp, RefusesNonLoopbackAddressesAndWeakTokens) {
   EXPECT_NE(config_error(with_tcp("127.0.0.1", "short")).find("at least 16"), std::string::npos);
   EXPECT_NE(config_error(with_tcp("127.0.0.1", "with a blank inside it")).find("without blanks"),
             std::string::npos);
+  ServerConfig no_timeout = with_tcp();
+  no_timeout.tcp->auth_timeout = 0;
+  EXPECT_NE(config_error(no_timeout).find("auth_timeout"), std::string::npos);
 }
 
 // Every IPv4 address of this host that is not loopback must refuse the console port.
