@@ -219,6 +219,7 @@ void ContactModel::add_contact(const Vec3& point, const Vec3& normal, double dep
 }
 
 void ContactModel::evaluate(const Vec3& p, const Mat3& r, Evaluation& out, bool record) noexcept {
+  ++evaluations_;
   out.wrench.setZero();
   out.stiffness.setZero();
   out.contacts = 0;

@@ -59,8 +59,8 @@ struct ContactNumerics {
   int rim_points = 192;                  ///< samples on each hole edge
   double normal_stiffness = 2000.0;      ///< per point [lb/mm]
   double tangential_stiffness = 2000.0;  ///< per point [lb/mm]
-  double substep_mm = 0.05;              ///< largest commanded change per loaded substep
-  double substep_deg = 0.05;
+  double substep_mm = 0.1;               ///< largest commanded change per loaded substep
+  double substep_deg = 0.1;
   double free_step_mm = 0.5;  ///< step used to look ahead while in free space
   double free_step_deg = 0.5;
   int max_newton_iterations = 40;
@@ -145,6 +145,9 @@ class ContactModel {
   /// The active contact samples of the last equilibrium.
   [[nodiscard]] const std::vector<ContactSample>& samples() const noexcept { return samples_; }
 
+  /// Contact evaluations (sample sweeps) so far: the solver's cost measure (benchmarks).
+  [[nodiscard]] std::uint64_t evaluations() const noexcept { return evaluations_; }
+
   /// Changes the friction coefficient (>= 0) for later moves.
   void set_friction(double mu) noexcept { mu_ = mu; }
   [[nodiscard]] double friction() const noexcept { return mu_; }
@@ -187,8 +190,9 @@ class ContactModel {
   Eigen::Matrix3d r_ = Eigen::Matrix3d::Identity();
   Eigen::Vector3d p_start_ = Eigen::Vector3d::Zero();  // actual pose at the substep's start
   Eigen::Matrix3d r_start_ = Eigen::Matrix3d::Identity();
-  bool moved_ = false;      // the last move changed the commanded pose
-  bool pushed_in_ = false;  // the last substep moved the commanded pose down (insertion)
+  bool moved_ = false;  // the last move changed the commanded pose
+  bool pushed_in_ = false;
+  std::uint64_t evaluations_ = 0;  // the last substep moved the commanded pose down (insertion)
   ContactResult result_;
 };
 
