@@ -114,7 +114,10 @@ void Session::on_read(const boost::system::error_code& ec, std::size_t bytes) {
 
 bool Session::on_line(const FramedLine& line) {
   if (closing_ || closed_) return false;
-  if (auto reply = answer(line)) deliver(format_reply(*reply));
+  const auto reply = answer(line);
+  if (reply) deliver(format_reply(*reply));
+  // Before authentication the only acceptable line is "auth <token>": a bad one ends it.
+  if (!authenticated_ && reply && !reply->ok) close_after_flush();
   return !closing_ && !closed_;
 }
 

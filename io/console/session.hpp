@@ -6,12 +6,16 @@
 // close() (EOF, error, quit, queue overflow, server stop) closes the socket, which cancels the
 // pending read and write, and removes the session from the core. Handlers keep the object alive
 // through shared_from_this until they have run.
+#include <array>
 #include <cstddef>
 #include <deque>
 #include <memory>
+#include <optional>
 #include <set>
+#include <span>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "io/console/line_framer.hpp"
 #include "io/console/server_core.hpp"

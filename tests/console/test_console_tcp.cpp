@@ -67,6 +67,13 @@ TEST(ConsoleTcp, RefusesAnyCommandBeforeAuthAndRunsNothing) {
   EXPECT_EQ(cell_server.cell.place_calls, 0);
 }
 
+TEST(ConsoleTcp, ABadLineBeforeAuthEndsTheConnection) {
+  ServerUnderTest cell_server(with_tcp());
+  auto client = tcp_greeted(cell_server.server->tcp_port());
+  EXPECT_EQ(ask(client, "\x01\x02"), "ERR bad-bytes byte 0x01 at offset 0 is not printable ASCII");
+  EXPECT_FALSE(client.read_line());
+}
+
 TEST(ConsoleTcp, ClosesAClientThatNeverAuthenticates) {
   ServerConfig config = with_tcp();
   config.tcp->auth_timeout = 20 * rt::kNanosPerMilli;
