@@ -118,6 +118,12 @@ TEST_F(RacConsoleTest, RunsOneCommandGivenAsArguments) {
   EXPECT_EQ(run.out, "OK loaded my kb.ekb\n");
 }
 
+TEST_F(RacConsoleTest, TakesNegativeNumbersAsCommandWordsNotOptions) {
+  const ConsoleRun run = pipe("", {"place", "-2.5", "-2.5", "0"});
+  EXPECT_EQ(run.status, 0) << run.err;
+  EXPECT_EQ(run.out, "OK placed -2.5 -2.5 0\n");
+}
+
 TEST_F(RacConsoleTest, StopsAfterQuit) {
   const ConsoleRun run = pipe("quit\nstatus\n");
   EXPECT_EQ(run.status, 0) << run.err;
