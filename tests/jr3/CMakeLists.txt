@@ -5,7 +5,7 @@ rac_add_gtest(rac_test_jr3_filters
 add_dependencies(rac_test_jr3_filters jr3sim)
 
 rac_add_gtest(rac_test_jr3_reader
-  SOURCES test_reader_torn.cpp
+  SOURCES test_reader_torn.cpp test_dsp_emulator.cpp
   LIBS rac_io_jr3 LABELS "unit;concurrency")
 
 # The sampler's sources are compiled in directly, so these tests need no other layer.
