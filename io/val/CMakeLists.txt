@@ -17,6 +17,7 @@ add_library(rac_valsim STATIC
   sim/fault_plan.cpp
   sim/supervisor_commands.cpp
   sim/val_simulator.cpp
+  sim/valsim_process.cpp
 )
 target_link_libraries(rac_valsim PUBLIC rac_io_val PRIVATE rac_warnings)
 

@@ -8,6 +8,6 @@ rac_add_gtest(rac_test_alter_scheduler
   SOURCES test_alter_scheduler_step.cpp
   LIBS rac_cell LABELS unit)
 rac_add_gtest(rac_test_val_faults
-  SOURCES test_alter_faults.cpp alter_link_fixture.cpp valsim_process.cpp
+  SOURCES test_alter_faults.cpp alter_link_fixture.cpp
   LIBS rac_cell rac_valsim LABELS fault TIMEOUT 60)
 add_dependencies(rac_test_val_faults valsim)

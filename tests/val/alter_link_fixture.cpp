@@ -13,7 +13,8 @@ AlterLinkTest::~AlterLinkTest() {
 void AlterLinkTest::launch(const std::vector<std::string>& valsim_args) {
   std::vector<std::string> args = valsim_args;
   args.insert(args.end(), {"--priority", "70"});
-  valsim_ = std::make_unique<ValsimProcess>(args, (dir_ / "history.csv").string());
+  valsim_ = std::make_unique<val::ValsimProcess>(bin_dir() / "valsim", args,
+                                                 (dir_ / "history.csv").string());
   alter_.emplace(val::SerialLine::open({valsim_->alter_pty(), val::kDefaultAlterBaud}));
   terminal_.emplace(
       val::SerialLine::open({valsim_->supervisor_pty(), val::kDefaultSupervisorBaud}));

@@ -9,10 +9,10 @@
 #include <string>
 #include <vector>
 
+#include "io/val/sim/valsim_process.hpp"
 #include "io/val/supervisor_terminal.hpp"
 #include "rt/cell/alter/alter_scheduler.hpp"
 #include "tests/support/temp_dir.hpp"
-#include "tests/val/valsim_process.hpp"
 
 namespace rac::test {
 
@@ -54,7 +54,7 @@ class AlterLinkTest : public ::testing::Test {
   rt::SpscChannel<cell::MotionCompletion> completions_{512};
   rt::SpscChannel<cell::LinkEvent> events_{4096};
   rt::Mailbox<cell::LinkStatus> status_;
-  std::unique_ptr<ValsimProcess> valsim_;
+  std::unique_ptr<val::ValsimProcess> valsim_;
   std::optional<val::SerialLine> alter_;
   std::optional<val::SupervisorTerminal> terminal_;
   std::unique_ptr<cell::AlterScheduler> sched_;

@@ -13,7 +13,7 @@ namespace {
 using cell::LinkEventKind;
 using cell::LinkState;
 
-void print_figures(cell::AlterScheduler& s, const cell::LinkStatus& st, ValsimProcess& v) {
+void print_figures(cell::AlterScheduler& s, const cell::LinkStatus& st, val::ValsimProcess& v) {
   std::printf("host turnaround: %s\nfull cycle:      %s\n",
               s.monitor().used().summary().to_text().c_str(),
               s.full_cycle().summary().to_text().c_str());

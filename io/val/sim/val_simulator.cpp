@@ -108,7 +108,7 @@ void ValSimulator::service(rt::Nanos wait) {
   const rt::Nanos end = rt::real_clock().now() + wait;
   do {
     poll_until(end, false);
-  } while (rt::real_clock().now() < end && !quit_);
+  } while (rt::real_clock().now() < end && !quit_ && !active_);  // a session started: cycle now
 }
 
 void ValSimulator::service_line(SerialLine& line, std::string& pending, int) {
@@ -195,7 +195,6 @@ void ValSimulator::feed_alter_bytes(std::span<const std::uint8_t> bytes, rt::Nan
       continue;
     }
     ++stats_.stale_replies;
-    if (r != nullptr) last_stale_ = {r->seq, seq_, reply != nullptr, active_};
   }
   stats_.rx = decoder_.stats();
 }
@@ -235,19 +234,29 @@ void ValSimulator::send_request(rt::Nanos t0) {
   write_junk(cycle_);
   if (!e.ok() || faults_.find(FaultKind::kDrop, cycle_) != nullptr) return;
   std::size_t n = e.size;
+  last_request_bytes_ = n;
   if (faults_.find(FaultKind::kBadCheck, cycle_) != nullptr) frame[n - 1] ^= 0x5A;
   if (faults_.find(FaultKind::kTruncate, cycle_) != nullptr) n /= 2;
   ++stats_.requests;
   if (repeat_) ++stats_.repeats;
   const rt::Nanos bt = config_.alter.byte_time();
   if (mode_ == TimingMode::kRealTime && bt > 0) {
-    for (std::size_t i = 0; i < n; ++i) {  // each byte leaves when it would have arrived
-      clock_.sleep_until(t0 + static_cast<rt::Nanos>(i + 1) * bt);
-      (void)alter_.write_all({&frame[i], 1}, kWriteTimeout);
+    // Each byte leaves when it would have arrived at `baud`. Bytes already due go out
+    // together, so a slow wake-up costs one late chunk, not one late byte after another.
+    std::size_t sent = 0;
+    while (sent < n) {
+      const rt::Nanos due = t0 + static_cast<rt::Nanos>(sent + 1) * bt;
+      if (due > clock_.now()) (void)clock_.sleep_until(due);
+      const rt::Nanos now = clock_.now();
+      std::size_t upto = sent + 1;
+      while (upto < n && t0 + static_cast<rt::Nanos>(upto + 1) * bt <= now) ++upto;
+      (void)alter_.write_all({&frame[sent], upto - sent}, kWriteTimeout);
+      sent = upto;
     }
   } else {
     (void)alter_.write_all({frame.data(), n}, kWriteTimeout);
   }
+  request_done_ = clock_.now();
 }
 
 bool ValSimulator::await_reply(rt::Nanos t0, rt::Nanos deadline, PathReply& reply) {
@@ -289,8 +298,11 @@ CycleResult ValSimulator::run_cycle() {
       poll_until(next_t0_ - 2 * rt::kNanosPerMilli, false);
     }
     if (!active_) return CycleResult::kIdle;
-    clock_.sleep_until(next_t0_);
-    t0 = next_t0_;
+    (void)clock_.sleep_until(next_t0_);
+    // A cycle starts when VAL starts sending. If the simulator itself woke late, the cycle
+    // starts then (counted), never in a burst of back-dated cycles.
+    t0 = std::max(next_t0_, clock_.now());
+    if (t0 - next_t0_ > config_.alter.period / 10) ++stats_.late_starts;
   }
   ++cycle_;
   ++stats_.cycles;
@@ -305,11 +317,19 @@ CycleResult ValSimulator::run_cycle() {
     return end_session(AbortCode::kJointMotion);
   if (faults_.find(FaultKind::kEStop, cycle_) != nullptr) return end_session(AbortCode::kEStop);
   if (faults_.silent_at(cycle_)) return CycleResult::kSilent;
-  send_request(t0);
   rt::Nanos squeeze = 0;
   if (const Fault* s = faults_.find(FaultKind::kSqueeze, cycle_)) squeeze = rt::from_millis(s->arg);
+  // The reply is due one period after t0. When the simulator's own byte pacing lagged (its
+  // wake-ups, not the wire), the lag is not charged to the host: the deadline then follows
+  // the request's actual last byte, W(request) after its own t0.
+  request_done_ = t0 + config_.alter.wire_time(kNominalRequestFrame);
+  send_request(t0);
+  const rt::Nanos planned_end =
+      t0 + config_.alter.byte_time() * static_cast<rt::Nanos>(last_request_bytes_);
+  const rt::Nanos lag =
+      mode_ == TimingMode::kRealTime ? std::max<rt::Nanos>(0, request_done_ - planned_end) : 0;
   PathReply reply;
-  const bool on_time = await_reply(t0, t0 + config_.alter.period - squeeze, reply);
+  const bool on_time = await_reply(t0, t0 + lag + config_.alter.period - squeeze, reply);
   return finish_cycle(on_time, reply);
 }
 
@@ -339,7 +359,7 @@ CycleResult ValSimulator::finish_cycle(bool on_time, const PathReply& reply) {
     repeat_ = false;
   } else {
     ++stats_.late;
-    if (++late_streak_ >= 2) return end_session(AbortCode::kReplyTimeout);
+    if (++late_streak_ >= 2 && !config_.never_abort) return end_session(AbortCode::kReplyTimeout);
     repeat_ = true;
     result = CycleResult::kLate;
   }
@@ -368,7 +388,7 @@ std::string ValSimulator::status_line() const {
       "STATUS state=%s cycle=%llu sessions=%llu cycles=%llu requests=%llu repeats=%llu "
       "applied=%llu late=%llu aborts=%llu noalters=%llu stale=%llu bad_messages=%llu "
       "rx_frames=%llu rx_garbage=%llu rx_bad_check=%llu rx_bad_escape=%llu "
-      "rx_oversize=%llu rx_truncated=%llu last_abort=%d",
+      "rx_oversize=%llu rx_truncated=%llu late_starts=%llu last_abort=%d",
       active_ ? "alter" : "idle", static_cast<unsigned long long>(cycle_),
       static_cast<unsigned long long>(stats_.sessions),
       static_cast<unsigned long long>(stats_.cycles),
@@ -382,6 +402,7 @@ std::string ValSimulator::status_line() const {
       static_cast<unsigned long long>(rx.frames), static_cast<unsigned long long>(rx.garbage_bytes),
       static_cast<unsigned long long>(rx.bad_check), static_cast<unsigned long long>(rx.bad_escape),
       static_cast<unsigned long long>(rx.oversize), static_cast<unsigned long long>(rx.truncated),
+      static_cast<unsigned long long>(stats_.late_starts),
       stats_.last_abort ? static_cast<int>(*stats_.last_abort) : 0);
   return buf;
 }

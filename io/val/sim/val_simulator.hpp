@@ -51,6 +51,7 @@ struct ValSimConfig {
   double max_linear_step = 10.0;  // VAL's limit per reply [mm]; beyond: abort "value out of range"
   double max_angle_step = 5.0;    // [deg]
   Pose home;                      // the default arm's start pose
+  bool never_abort = false;       // stress runs: count late replies, repeat, but never abort
 };
 
 /// Counters since the simulator started (all sessions).
@@ -66,7 +67,8 @@ struct ValStats {
   std::uint64_t stale_replies = 0;  // replies for another request or after the deadline
   std::uint64_t bad_messages = 0;   // frames whose data failed parse_message
   std::uint64_t host_exceptions = 0;
-  FrameStats rx;  // the decoder of host -> VAL bytes
+  std::uint64_t late_starts = 0;  // cycles the simulator began > period/10 late (its own lag)
+  FrameStats rx;                  // the decoder of host -> VAL bytes
   std::optional<AbortCode> last_abort;
 };
 
@@ -200,7 +202,8 @@ class ValSimulator {
   rt::Nanos last_arrival_ = 0;         // wire model: arrival of the last host byte [clock ns]
   std::size_t reply_frame_bytes_ = 0;  // bytes of the frame being received
   CycleTiming timing_;
-  std::array<int, 4> last_stale_{};  // diagnostics: stale reply seq, expected seq, in wait, active
+  rt::Nanos request_done_ = 0;  // clock time the request's last byte was written
+  std::size_t last_request_bytes_ = kNominalRequestFrame;
   std::uint64_t junk_seed_ = 0x2545F4914F6CDD1DULL;
 };
 

@@ -75,6 +75,8 @@ int main(int argc, char** argv) {
   app.add_option("--supervisor-baud", supervisor_baud, "supervisor line baud rate")
       ->check(CLI::Range(1200, 4000000));
   app.add_flag("--no-wire-time", no_wire_time, "do not model wire time (stress runs)");
+  bool never_abort = false;
+  app.add_flag("--never-abort", never_abort, "count late replies but never abort (stress runs)");
   app.add_option("--ack-timeout-ms", ack_timeout_ms, "ALTER handshake timeout [ms]")
       ->check(CLI::Range(1.0, 60000.0));
   app.add_option("--fault", fault_specs,
@@ -91,6 +93,7 @@ int main(int argc, char** argv) {
     config.alter.period = rac::rt::from_millis(period_ms);
     config.alter.baud = no_wire_time ? 0 : baud;
     config.ack_timeout = rac::rt::from_millis(ack_timeout_ms);
+    config.never_abort = never_abort;
     std::optional<rac::val::PtyPair> alter_pty, supervisor_pty;
     rac::val::SerialLine alter_line = [&] {
       if (!alter_path.empty()) return rac::val::SerialLine::open({alter_path, baud});
@@ -128,7 +131,8 @@ int main(int argc, char** argv) {
       if (const char* what = describe(result)) {
         std::cerr << "valsim: ALTER " << what << " at cycle " << sim.stats().cycles << "\n";
       }
-      if (result == rac::val::CycleResult::kLate || result == rac::val::CycleResult::kAborted) {
+      if ((result == rac::val::CycleResult::kLate || result == rac::val::CycleResult::kAborted) &&
+          !never_abort) {
         const auto& t = sim.last_cycle_timing();
         std::fprintf(stderr,
                      "valsim: cycle %llu late: request written %.3f ms, reply read %.3f ms, "

@@ -1,4 +1,4 @@
-#include "tests/val/valsim_process.hpp"
+#include "io/val/sim/valsim_process.hpp"
 
 #include <poll.h>
 #include <signal.h>
@@ -11,17 +11,18 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "tests/support/temp_dir.hpp"
+#include "io/val/val_error.hpp"
 
 extern char** environ;
 
-namespace rac::test {
+namespace rac::val {
 
-ValsimProcess::ValsimProcess(const std::vector<std::string>& args, std::string history_file)
+ValsimProcess::ValsimProcess(const std::filesystem::path& exe_path,
+                             const std::vector<std::string>& args, std::string history_file)
     : history_file_(std::move(history_file)) {
   int in[2], out[2];
-  if (::pipe(in) != 0 || ::pipe(out) != 0) throw std::runtime_error("valsim: pipe failed");
-  const std::string exe = (bin_dir() / "valsim").string();
+  if (::pipe(in) != 0 || ::pipe(out) != 0) throw ValError("valsim: pipe failed");
+  const std::string exe = exe_path.string();
   std::vector<std::string> all{exe, "--history", history_file_};
   all.insert(all.end(), args.begin(), args.end());
   std::vector<char*> argv;
@@ -39,7 +40,7 @@ ValsimProcess::ValsimProcess(const std::vector<std::string>& args, std::string h
   ::close(out[1]);
   to_child_ = in[1];
   from_child_ = out[0];
-  if (rc != 0) throw std::runtime_error("valsim: cannot start " + exe);
+  if (rc != 0) throw ValError("valsim: cannot start " + exe);
   for (int i = 0; i < 3; ++i) {
     const std::string line = read_line();
     if (line.rfind("ALTER_PTY ", 0) == 0)
@@ -49,8 +50,7 @@ ValsimProcess::ValsimProcess(const std::vector<std::string>& args, std::string h
     else
       link_line_ = line;
   }
-  if (alter_pty_.empty() || supervisor_pty_.empty())
-    throw std::runtime_error("valsim: no pty names printed");
+  if (alter_pty_.empty() || supervisor_pty_.empty()) throw ValError("valsim: no pty names printed");
 }
 
 ValsimProcess::~ValsimProcess() {
@@ -74,16 +74,16 @@ std::string ValsimProcess::read_line() {
     if (::poll(&p, 1, 50) <= 0) continue;
     char buf[512];
     const ssize_t n = ::read(from_child_, buf, sizeof buf);
-    if (n <= 0) throw std::runtime_error("valsim: its output ended");
+    if (n <= 0) throw ValError("valsim: its output ended");
     buffered_.append(buf, static_cast<std::size_t>(n));
   }
-  throw std::runtime_error("valsim: no output line in time");
+  throw ValError("valsim: no output line in time");
 }
 
 std::vector<std::string> ValsimProcess::control(const std::string& command) {
   const std::string line = command + "\n";
   if (::write(to_child_, line.data(), line.size()) != static_cast<ssize_t>(line.size())) {
-    throw std::runtime_error("valsim: cannot write a control command");
+    throw ValError("valsim: cannot write a control command");
   }
   std::vector<std::string> reply;
   for (std::string l = read_line(); l != "."; l = read_line()) reply.push_back(l);
@@ -108,13 +108,13 @@ int ValsimProcess::quit() {
   std::string line;
   std::getline(in, line);  // header
   while (std::getline(in, line)) {
-    val::AppliedReply r;
+    AppliedReply r;
     unsigned long long session = 0, cycle = 0;
     unsigned seq = 0, flags = 0;
     if (std::sscanf(line.c_str(), "%llu,%llu,%u,%u,%lf,%lf,%lf,%lf,%lf,%lf", &session, &cycle, &seq,
                     &flags, &r.values.dx, &r.values.dy, &r.values.dz, &r.values.drx, &r.values.dry,
                     &r.values.drz) != 10) {
-      throw std::runtime_error("valsim history: bad line '" + line + "'");
+      throw ValError("valsim history: bad line '" + line + "'");
     }
     r.session = session;
     r.cycle = cycle;
@@ -125,4 +125,4 @@ int ValsimProcess::quit() {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-}  // namespace rac::test
+}  // namespace rac::val

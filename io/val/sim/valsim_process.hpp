@@ -1,20 +1,23 @@
 #pragma once
-// valsim as a child process for the fault tests: started with its own pty pairs, driven
-// through its stdin control channel, stopped with QUIT (which writes its motion history).
+// valsim as a child process (fault tests, turnaround benchmark): started with its own pty
+// pairs, driven through its stdin control channel, stopped with QUIT (which writes its
+// motion history). Not RT: set-up and test code.
 #include <sys/types.h>
 
+#include <filesystem>
 #include <string>
 #include <vector>
 
 #include "io/val/sim/val_simulator.hpp"
 
-namespace rac::test {
+namespace rac::val {
 
 class ValsimProcess {
  public:
-  /// Starts bin_dir()/valsim with `args` (plus --history into `history_file`) and reads the
-  /// pty names it prints. @throw std::runtime_error when it does not start.
-  ValsimProcess(const std::vector<std::string>& args, std::string history_file);
+  /// Starts the valsim executable `exe` with `args` (plus --history into `history_file`) and
+  /// reads the pty names it prints. @throw ValError when it does not start or print them.
+  ValsimProcess(const std::filesystem::path& exe, const std::vector<std::string>& args,
+                std::string history_file);
   ValsimProcess(const ValsimProcess&) = delete;
   ValsimProcess& operator=(const ValsimProcess&) = delete;
   ~ValsimProcess();
@@ -30,7 +33,7 @@ class ValsimProcess {
   /// QUIT, wait for the exit, and read the history. @return the exit status.
   int quit();
   /// The applied replies valsim recorded (after quit()).
-  [[nodiscard]] const std::vector<val::AppliedReply>& history() const { return history_; }
+  [[nodiscard]] const std::vector<AppliedReply>& history() const { return history_; }
 
  private:
   std::string read_line();
@@ -39,7 +42,7 @@ class ValsimProcess {
   int from_child_ = -1;
   std::string buffered_;
   std::string alter_pty_, supervisor_pty_, link_line_, history_file_;
-  std::vector<val::AppliedReply> history_;
+  std::vector<AppliedReply> history_;
 };
 
-}  // namespace rac::test
+}  // namespace rac::val
