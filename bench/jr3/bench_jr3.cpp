@@ -54,8 +54,8 @@ void BM_SamplerStep(benchmark::State& state) {
 }
 BENCHMARK(BM_SamplerStep);
 
-// The same cycle without pausing the timer: DSP step + sampler step, the pair rac-latency runs.
-void BM_SamplerStepWithoutPause(benchmark::State& state) {
+// A DSP step then a sampler step per iteration: both sides of one 8 kHz sample.
+void BM_DspStepThenSamplerStep(benchmark::State& state) {
   std::vector<std::uint32_t> words(kDataAreaWords);
   const DataArea area(words.data());
   DspEmulator dsp(area);
@@ -69,7 +69,7 @@ void BM_SamplerStepWithoutPause(benchmark::State& state) {
     benchmark::DoNotOptimize(sampler.telemetry().try_pop());
   }
 }
-BENCHMARK(BM_SamplerStepWithoutPause);
+BENCHMARK(BM_DspStepThenSamplerStep);
 
 void BM_ReaderReadFilter(benchmark::State& state) {
   std::vector<std::uint32_t> words(kDataAreaWords);
