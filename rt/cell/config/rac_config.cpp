@@ -23,6 +23,7 @@ void read_sensor(TomlReader r, SensorConfig& c) {
   r.text("pci_device", c.pci_device);
   r.integer("filter", c.filter, 0, 6);
   r.number("rate_hz", c.rate_hz, 500, 8000);
+  r.number("sim_rate_hz", c.sim_rate_hz, 500, 8000);
   r.number("force_limit_lb", c.force_limit_lb, 0.5, 25);
   r.number("moment_limit_lbin", c.moment_limit_lbin, 0.5, 50);
   r.integer("stale_cycles", c.stale_cycles, 2, 8000);

@@ -24,6 +24,7 @@ struct SensorConfig {
   std::string pci_device = "0000:03:00.0";
   int filter = 3;                      // JR3 filter index (3 = 31.25 Hz at 8 kHz)
   double rate_hz = 8000;
+  double sim_rate_hz = 1000;           // sampler rate on the lock-step simulated clock
   double force_limit_lb = 15;          // any force component
   double moment_limit_lbin = 15;       // any moment component
   int stale_cycles = 40;
@@ -59,7 +60,7 @@ struct InsertionConfig {
 
 struct NncConfig {
   std::string profile = "original";
-  std::string kb = "kb/pkb-chamfered.kb";
+  std::string kb = "kb/pkb_chamfered.csv";
   std::string ekb_file = "ekb.kb";  // where the EKB is saved after every accepted pattern
 };
 

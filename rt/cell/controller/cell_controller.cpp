@@ -14,20 +14,29 @@
 namespace rac::cell {
 namespace {
 
-SamplerConfig sampler_config(const SensorConfig& s) {
+// The sampler's rate on these links: 8 kHz on the real clock, sim_rate_hz in lock-step.
+double sampler_rate(const SensorConfig& s, const rt::Clock& clock) {
+  return clock.kind() == rt::ClockKind::kSim ? s.sim_rate_hz : s.rate_hz;
+}
+
+// stale_cycles and the tare's 400 samples are given for 8 kHz: keep their durations (5 ms,
+// 50 ms) at a lower sampler rate.
+SamplerConfig sampler_config(const SensorConfig& s, double rate_hz) {
   SamplerConfig c;
+  const double scale = rate_hz / 8000.0;
   c.filter = s.filter;
-  c.stale_cycles = s.stale_cycles;
+  c.stale_cycles = std::max(2, static_cast<int>(std::lround(s.stale_cycles * scale)));
+  c.tare_samples = std::max(8, static_cast<int>(std::lround(c.tare_samples * scale)));
   c.force_limit_lb = s.force_limit_lb;
   c.moment_limit_lbin = s.moment_limit_lbin;
   c.validate();
   return c;
 }
 
-CaptureConfig capture_config(const SensorConfig& s) {
+CaptureConfig capture_config(const SensorConfig& s, double rate_hz) {
   CaptureConfig c;
   c.settle = rt::from_seconds(s.settle_s);
-  c.window = static_cast<std::size_t>(std::max(2.0, std::round(s.window_s * s.rate_hz)));
+  c.window = static_cast<std::size_t>(std::max(2.0, std::round(s.window_s * rate_hz)));
   c.adaptive = s.adaptive_settle;
   c.steady_spread = s.steady_spread_lb;
   c.validate();
@@ -66,15 +75,15 @@ CellController::CellController(const RacConfig& config, CellProfile profile,
       links_(std::move(links)),
       out_dir_(std::move(out_dir)),
       clock_(*links_.clock),
-      sampler_(links_.jr3, sampler_config(config.sensor)),
-      capture_(sampler_, clock_, capture_config(config.sensor)),
+      sampler_(links_.jr3, sampler_config(config.sensor, sampler_rate(config.sensor, clock_))),
+      capture_(sampler_, clock_, capture_config(config.sensor, sampler_rate(config.sensor, clock_))),
       pending_insertion_(config.insertion) {
   std::filesystem::create_directories(out_dir_);
   alter_ = std::make_unique<AlterScheduler>(alter_config(config.alter, config.alter.baud),
                                             links_.alter, clock_, commands_, completions_,
                                             link_status_, &link_events_);
   sampler_thread_ = std::make_unique<SamplerThread>(sampler_, clock_, safety_, alter_.get(),
-                                                    config.sensor.rate_hz);
+                                                    sampler_rate(config.sensor, clock_));
   supervisor_ = std::make_unique<val::SupervisorTerminal>(
       std::move(links_.supervisor), rt::from_seconds(config.supervisor.timeout_s));
   nnc::FtScaling scaling = kb.scaling();
@@ -133,6 +142,9 @@ const RtStatus& CellController::start() {
 }
 
 void CellController::stop() {
+  // A loop asleep on the simulated clock wakes only when time moves; if the simulator is
+  // already gone it never will, so release every waiter (the campaign is over either way).
+  if (auto* sim = dynamic_cast<rt::SimClock*>(&clock_)) sim->shut_down();
   if (sampler_thread_) sampler_thread_->stop();
   if (alter_) alter_->stop();
   drain_stop_.store(true);
@@ -373,7 +385,7 @@ void CellController::fill_figures(CampaignReport& report) {
   a.turnaround = alter_->monitor().used().summary();
   (void)status;
   if (const auto* loop = sampler_thread_->loop()) {
-    report.sampler.rate_hz = config_.sensor.rate_hz;
+    report.sampler.rate_hz = sampler_rate(config_.sensor, clock_);
     report.sampler.samples = loop->cycles();
     report.sampler.overruns = loop->overruns();
     report.sampler.wakeup = loop->wakeup_latency().summary();
