@@ -2,7 +2,8 @@
 //   cellsim run   [--config-dir D] [--parts NAME] [--seed N] [--clock real|sim] [--clock-shm S]
 //                 [--jr3-shm S] [--baud B] [--supervisor-baud B] [--period-ms P]
 //                 [--place dx,dy,drz] [--fault SPEC]... [--calibrated]
-//   cellsim probe --parts NAME --pose x,y,z,rx,ry,rz [--config-dir D] [--friction MU]
+//   cellsim probe --parts NAME --pose x,y,z,rx,ry,rz [--via POSE]... [--config-dir D] [--friction
+//   MU]
 //                 [--linear-stiffness K] [--angular-stiffness K]
 //   cellsim teach --parts NAME --out FILE [--config-dir D] [--seed N] [--prime]
 // (io/sim/cell_process.hpp, probe_command.hpp and teach_command.hpp document each.)
@@ -24,6 +25,7 @@ struct ProbeOptions {
   std::string parts;
   std::string pose;
   std::string config_dir;
+  std::vector<std::string> via;
   double friction = -1.0;
   double linear = 0.0;
   double angular = 0.0;
@@ -38,7 +40,14 @@ int run_probe(const ProbeOptions& o) {
   if (o.linear > 0.0) support.linear_lb_per_mm = o.linear;
   if (o.angular > 0.0) support.angular_lbin_per_deg = o.angular;
   ContactModel model(parts, support);
-  print_probe(model.probe_static(parse_pose(o.pose)), std::cout);
+  if (o.via.empty()) {
+    print_probe(model.probe_static(parse_pose(o.pose)), std::cout);
+    return 0;
+  }
+  // A path: straight down from free space onto the first via pose, then from pose to pose.
+  (void)model.probe_static(parse_pose(o.via.front()));
+  for (std::size_t i = 1; i < o.via.size(); ++i) (void)model.move_to(parse_pose(o.via[i]));
+  print_probe(model.move_to(parse_pose(o.pose)), std::cout);
   return 0;
 }
 
@@ -55,6 +64,8 @@ int main(int argc, char** argv) {
       ->required();
   probe_cmd->add_option("--config-dir", probe.config_dir,
                         "configuration directory (default ./config, then the source tree's)");
+  probe_cmd->add_option("--via", probe.via,
+                        "reach --pose through these poses (repeatable; the first one from above)");
   probe_cmd->add_option("--friction", probe.friction, "override the parts' friction coefficient")
       ->check(CLI::Range(0.0, 5.0));
   probe_cmd->add_option("--linear-stiffness", probe.linear, "support stiffness [lb/mm]")

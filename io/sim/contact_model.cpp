@@ -142,6 +142,7 @@ void ContactModel::reset(const Pose6& commanded) noexcept {
   samples_.clear();
   moved_ = false;
   pushed_in_ = false;
+  advance_ = 1.0;
   classify();
 }
 
@@ -394,6 +395,7 @@ const ContactResult& ContactModel::move_to(const Pose6& target) noexcept {
         r_ = rotation_of(target);
         moved_ = true;
         pushed_in_ = target.z_mm < from.z_mm;
+        advance_ = 1.0;
         break;
       }
       from = lerp(from, target, static_cast<double>(k - 1) / n);
@@ -406,9 +408,11 @@ const ContactResult& ContactModel::move_to(const Pose6& target) noexcept {
     for (; k <= n; ++k) {
       const Pose6 a = lerp(from, target, static_cast<double>(k - 1) / n);
       const Pose6 c = lerp(from, target, static_cast<double>(k) / n);
+      const double z_before = p_.z();
       converged = solve_substep(a, c, 0) && converged;
       moved_ = true;
       pushed_in_ = c.z_mm < a.z_mm;
+      advance_ = pushed_in_ ? (z_before - p_.z()) / (a.z_mm - c.z_mm) : 1.0;
       if (samples_.empty() && k < n) break;  // left contact: look ahead coarsely again
     }
     if (k >= n) break;
@@ -430,6 +434,10 @@ const ContactResult& ContactModel::probe_static(const Pose6& commanded) noexcept
   reset(start);
   return move_to(commanded);
 }
+
+// Two-point contact that slips but lets the tip advance less than this share of the commanded
+// descent is held by the geometry and advances only by deforming the contacts: wedged.
+constexpr double kWedgeAdvance = 0.1;
 
 // Classification order: nothing touching (free / inserted); the hole's bottom; side contacts
 // (wall or rim on the peg's side): opposed ones are two-point, then jammed / wedged when
@@ -485,11 +493,15 @@ void ContactModel::classify() noexcept {
     res.state = ContactState::kBottom;
   } else if (opposed) {
     res.rim_contact_height_mm = rim_height;
-    if (!stuck || !pushed_in_) {
+    if (!pushed_in_) {
       res.state = ContactState::kTwoPoint;
-    } else {
+    } else if (stuck) {
       const bool wedge = rim_height < mu_ * parts_.peg_size_mm;
       res.state = wedge ? ContactState::kWedged : ContactState::kJammed;
+    } else if (advance_ < kWedgeAdvance) {
+      res.state = ContactState::kWedged;  // it advances only by deforming the contacts
+    } else {
+      res.state = ContactState::kTwoPoint;
     }
   } else if (side) {
     res.state = ContactState::kOnePoint;

@@ -30,6 +30,9 @@
 // two-point contact whose friction holds (some contact sticks although the last substep pushed
 // the commanded pose down) is jammed, or wedged when the rim contact is closer to the tip than mu*d
 // (Whitney's lambda = l/(2 r mu) < 1, where friction alone can hold the peg with internal forces).
+// Two-point contact that slips yet lets the tip descend less than 10% of the commanded descent
+// is wedged too: the geometry locks it (a tilt the support will not give up) and it advances
+// only by deforming the contacts (here: the penalty's elastic creep).
 //
 // Thread rules: one thread uses a model. Construction and reset() allocate nothing after the
 // constructor; move_to() and probe_static() allocate nothing, take no lock, do no I/O: they
@@ -192,6 +195,7 @@ class ContactModel {
   Eigen::Matrix3d r_start_ = Eigen::Matrix3d::Identity();
   bool moved_ = false;  // the last move changed the commanded pose
   bool pushed_in_ = false;
+  double advance_ = 1.0;           // tip descent / commanded descent in the last substep
   std::uint64_t evaluations_ = 0;  // the last substep moved the commanded pose down (insertion)
   ContactResult result_;
 };

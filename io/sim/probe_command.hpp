@@ -1,5 +1,9 @@
 #pragma once
 // `cellsim probe`: the static equilibrium of one commanded pose, printed as key=value lines.
+// The peg descends straight onto the pose from free space above it (friction is path
+// dependent, so the path is part of the question); with --via, it first descends onto the
+// first via pose, then moves straight from pose to pose, ending at --pose. The wrench is the
+// contact alone (no gravity, noise, drift or quantisation), tool frame, about the tip.
 #include <ostream>
 #include <string>
 #include <vector>

@@ -76,6 +76,17 @@ TEST(CellsimProbe, FreeSpaceIsAllZero) {
   EXPECT_EQ(kv["arz"], "10.0000");
 }
 
+TEST(CellsimProbe, AViaPathPressingTheTipIntoItsWallJams) {
+  // Two-point contact at 1 deg (Whitney), then the tip pushed toward the wall its bottom edge
+  // touches: friction there grows and the next push down cannot slide the peg.
+  const auto out = run("probe --parts circular-chamferless --via 0,0,-9,0,1,0 --via "
+                       "-0.3,0,-9,0,1,0 --pose -0.3,0,-9.05,0,1,0" + kConfig);
+  ASSERT_EQ(out.status, 0) << out.text;
+  auto kv = key_values(out.text);
+  EXPECT_EQ(kv["state"], "jammed");
+  EXPECT_GT(std::stod(kv["fx"]), 0.0);  // the -X wall pushes back toward +X
+}
+
 TEST(CellsimProbe, BadInputIsNamed) {
   auto out = run("probe --parts circular-chamfered --pose 1,2,x,0,0,0" + kConfig);
   EXPECT_EQ(out.status, 2);

@@ -240,6 +240,27 @@ TEST(ContactModel, InsideTheJammingParallelogramThePegSlidesOutsideItJams) {
   EXPECT_GT(m.result().depth_mm, depth_before + 0.2);
 }
 
+TEST(ContactModel, AShallowTwoPointContactWithAStiffTiltWedges) {
+  // Tilt 2 deg: two-point contact begins at l2 = 0.09 mm / 0.035 = 2.6 mm, less than mu*d =
+  // 7.5 mm (lambda < 1); an angular support 100x stiffer than BRIEF's will not let the peg
+  // untilt, so pushing on only deforms the contacts.
+  ContactModel m(shipped_parts("circular-chamferless"), SupportStiffness{15.0, 3000.0});
+  m.reset(pose(0, 0, 1.0, 0, 2.0, 0));
+  double depth = 0.0;
+  for (int k = 1; k <= 80; ++k) {
+    const auto& r = m.move_to(pose(0, 0, 1.0 - 0.1 * k, 0, 2.0, 0));
+    if (r.state == ContactState::kWedged) {
+      EXPECT_LT(r.rim_contact_height_mm, 0.3 * 25.0);
+      // A 0.1 mm push gains only the contacts' elastic creep (penalty model), no sliding.
+      EXPECT_LT(r.depth_mm - depth, 0.015);
+    }
+    depth = r.depth_mm;
+  }
+  EXPECT_EQ(m.result().state, ContactState::kWedged);
+  EXPECT_LT(m.result().depth_mm, 3.0);
+  EXPECT_GT(m.result().wrench.fz(), 30.0);  // the push goes into the walls
+}
+
 TEST(ContactModel, FrictionHistoryPersistsBetweenMovesAndResetForgetsIt) {
   ContactModel m(shipped_parts("circular-chamfered"), {});
   const auto a = descend(m, pose(30, 0, 1.0), pose(30, 0, -0.5), 10).wrench;
