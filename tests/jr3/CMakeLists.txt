@@ -12,7 +12,8 @@ rac_add_gtest(rac_test_jr3_reader
 set(rac_jr3_sampler_sources
   ${PROJECT_SOURCE_DIR}/rt/cell/sampler/sampler_config.cpp
   ${PROJECT_SOURCE_DIR}/rt/cell/sampler/sampler.cpp
-  ${PROJECT_SOURCE_DIR}/rt/cell/sampler/steady_state_capture.cpp)
+  ${PROJECT_SOURCE_DIR}/rt/cell/sampler/steady_state_capture.cpp
+  ${PROJECT_SOURCE_DIR}/rt/cell/sampler/sampler_loop.cpp)
 
 rac_add_gtest(rac_test_jr3_processes
   SOURCES test_jr3sim_processes.cpp ${rac_jr3_sampler_sources}
@@ -24,5 +25,5 @@ rac_add_gtest(rac_test_jr3_sampler
   LIBS rac_io_jr3 LABELS unit)
 
 rac_add_gtest(rac_test_jr3_capture
-  SOURCES test_capture.cpp ${rac_jr3_sampler_sources}
+  SOURCES test_capture.cpp test_sampler_loop.cpp ${rac_jr3_sampler_sources}
   LIBS rac_io_jr3 LABELS "unit;concurrency")
