@@ -7,15 +7,20 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <thread>
+#include <variant>
 
 #include "io/jr3/mapping.hpp"
 #include "io/jr3/memory_map.hpp"
+#include "io/val/alter_messages.hpp"
+#include "io/val/frame_codec.hpp"
 #include "io/val/serial_line.hpp"
 #include "io/val/supervisor_terminal.hpp"
 #include "rt/core/shared_memory.hpp"
@@ -79,8 +84,10 @@ TEST(CellsimProbe, FreeSpaceIsAllZero) {
 TEST(CellsimProbe, AViaPathPressingTheTipIntoItsWallJams) {
   // Two-point contact at 1 deg (Whitney), then the tip pushed toward the wall its bottom edge
   // touches: friction there grows and the next push down cannot slide the peg.
-  const auto out = run("probe --parts circular-chamferless --via 0,0,-9,0,1,0 --via "
-                       "-0.3,0,-9,0,1,0 --pose -0.3,0,-9.05,0,1,0" + kConfig);
+  const auto out =
+      run("probe --parts circular-chamferless --via 0,0,-9,0,1,0 --via "
+          "-0.3,0,-9,0,1,0 --pose -0.3,0,-9.05,0,1,0" +
+          kConfig);
   ASSERT_EQ(out.status, 0) << out.text;
   auto kv = key_values(out.text);
   EXPECT_EQ(kv["state"], "jammed");
@@ -192,6 +199,64 @@ TEST_F(CellsimRun, AnnouncesItsLinksServesTheSupervisorLineAndFeedsTheJr3) {
   EXPECT_NE(c0, c1);
   const double fz = area.area.load_signed(rac::jr3::offset::filter(0) + 2) * 50.0 / 16384.0;
   EXPECT_NEAR(fz, -1.2, 0.2);
+}
+
+// A minimal ALTER host: acknowledges the handshake and answers every request with Z-.
+void answer_alter(rac::val::SerialLine& line, std::atomic<bool>& stop, std::atomic<int>& replies) {
+  rac::val::FrameDecoder decoder;
+  std::uint8_t buf[256];
+  std::uint8_t frame[rac::val::kMaxFramedMessage];
+  while (!stop) {
+    const auto r = line.read_some(buf, 20 * rac::rt::kNanosPerMilli);
+    for (std::size_t i = 0; i < r.bytes; ++i) {
+      if (decoder.feed(buf[i]) != rac::val::FrameDecoder::Event::kFrame) continue;
+      const auto parsed = rac::val::parse_message(decoder.frame());
+      if (!parsed.ok()) continue;
+      std::optional<rac::val::Message> answer;
+      if (const auto* start = std::get_if<rac::val::AlterStart>(&parsed.message)) {
+        answer = rac::val::Ack{start->mode};
+      } else if (const auto* req = std::get_if<rac::val::PathRequest>(&parsed.message)) {
+        answer = rac::val::PathReply{req->seq, 0, rac::val::Increment{0, 0, -0.4, 0, 0, 0}};
+        ++replies;
+      }
+      if (!answer) continue;
+      const auto e = rac::val::encode_framed(*answer, frame);
+      if (e.ok()) (void)line.write_all({frame, e.size}, 100 * rac::rt::kNanosPerMilli);
+    }
+  }
+}
+
+TEST_F(CellsimRun, AlterIncrementsMoveTheArmIntoContactAndTheSensorFeelsIt) {
+  start(" --clock real --parts square-chamfered --baud 0");
+  rac::val::SerialLine alter = rac::val::SerialLine::open({links_["alter"], 38400});
+  std::atomic<bool> stop{false};
+  std::atomic<int> replies{0};
+  std::thread host([&] { answer_alter(alter, stop, replies); });
+  rac::val::SupervisorTerminal terminal(rac::val::SerialLine::open({links_["supervisor"], 9600}));
+  ASSERT_TRUE(terminal.execute("PLACE 30 0 0").ok);
+  auto area = rac::jr3::open_sim_area(jr3_);
+  const auto fz_now = [&] {
+    return area.area.load_signed(rac::jr3::offset::filter(3) + 2) * 50.0 / 16384.0;
+  };
+  const double fz_free = fz_now();
+  // 25 cycles of Z- 0.4 mm: 10 mm down from 8 mm above the face, so ~2 mm into it (VAL's
+  // belief) and a spring deflection of about that much in truth.
+  auto r = terminal.execute("EXECUTE ALTER,25", 3 * rac::rt::kNanosPerSecond);
+  ASSERT_TRUE(r.ok) << r.error;
+  for (int i = 0; i < 100 && replies < 25; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(600));  // the transient settles
+  EXPECT_EQ(replies, 25);
+  r = terminal.execute("TRUTH");
+  ASSERT_TRUE(r.ok);
+  EXPECT_NE(r.lines.at(0).find("state=face"), std::string::npos) << r.lines.at(0);
+  r = terminal.execute("WHERE");
+  ASSERT_TRUE(r.ok);
+  EXPECT_NE(r.lines.at(1).find("-2.00"), std::string::npos) << r.lines.at(1);
+  EXPECT_GT(fz_now() - fz_free, 10.0);  // pressing down: fz > 0 (about 15 lb/mm x 2 mm)
+  stop = true;
+  host.join();
 }
 
 TEST_F(CellsimRun, LockStepMastersASimulatedClock) {
