@@ -89,8 +89,10 @@ class Reader {
   [[nodiscard]] const DataArea& area() const noexcept { return area_; }
 
   // ---- commands (blocking; not RT) ----
-  /// Writes `code` into command_word0 and waits on `clock` until the DSP acknowledges or
-  /// `timeout` passes. Never throws.
+  /// Writes `code` into command_word0 and waits on `clock` (polling every kCommandPoll) until
+  /// the DSP acknowledges or `timeout` passes. A rejected command's word is cleared so the
+  /// next one can be written; after a timeout the word is left (the DSP may still answer) and
+  /// the next command returns kBusy until it does. Never throws.
   CommandStatus command(std::uint16_t code, rt::Clock& clock,
                         rt::Nanos timeout = kDefaultCommandTimeout) noexcept;
   /// Non-blocking halves of command(): begin() writes the word unless one is pending;
