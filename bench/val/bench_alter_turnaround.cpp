@@ -61,8 +61,10 @@ int main(int argc, char** argv) {
     rt::SpscChannel<cell::MotionCommand> commands(1024);
     rt::SpscChannel<cell::MotionCompletion> completions(4096);
     rt::Mailbox<cell::LinkStatus> status;
+    rt::SpscChannel<cell::LinkEvent> events(1 << 16);
     cell::AlterScheduler sched(config, alter, rt::real_clock(), commands, completions, status,
-                               nullptr);
+                               &events);
+    std::uint64_t silences = 0;
     const rt::SetupReport setup = sched.start({"rac-alter", cpu, priority, 64 * 1024});
     std::fprintf(stderr, "%s\nALTER thread: %s\n", config.timing.describe().c_str(),
                  setup.to_text().c_str());
@@ -74,12 +76,19 @@ int main(int argc, char** argv) {
         ++next;
       while (completions.try_pop()) {
       }
+      while (auto e = events.try_pop()) silences += e->kind == cell::LinkEventKind::kSilence;
     };
     top_up();
     const val::SupervisorReply r = terminal.execute("EXECUTE ALTER, " + std::to_string(cycles));
     if (!r.ok) throw val::ValError("EXECUTE failed: " + r.text());
     const rt::Nanos poll = 20 * rt::kNanosPerMilli;
-    for (long waited = 0; status.read().state == cell::LinkState::kActive; ++waited) {
+    // Until VAL ends or aborts the session; a silence report (the pty delayed a request by
+    // more than 2.5 periods) is counted, not an end.
+    auto running = [&] {
+      const cell::LinkState st = status.read().state;
+      return st == cell::LinkState::kActive || st == cell::LinkState::kSilent;
+    };
+    for (long waited = 0; running(); ++waited) {
       (void)rt::real_clock().sleep_until(rt::real_clock().now() + poll);
       top_up();
       if (waited * poll > cycles * rt::from_millis(period_ms) * 2 + rt::kNanosPerSecond * 5) break;
@@ -97,7 +106,7 @@ int main(int argc, char** argv) {
         "\"state\":\"%s\",\"turnaround_us\":%s,\"full_cycle_us\":%s,\"met\":%llu,\"near_misses\":%"
         "llu,"
         "\"late\":%llu,\"repeated\":%llu,\"val_late\":%lld,\"val_repeats\":%lld,\"val_aborts\":%"
-        "lld,\"val_late_starts\":%lld,"
+        "lld,\"val_late_starts\":%lld,\"host_silence_reports\":%llu,"
         "\"alter_thread_realtime\":%s}\n",
         period_ms, baud, no_wire_time ? "false" : "true", rt::to_micros(sched.host_budget()),
         static_cast<unsigned long long>(s.requests), std::string(cell::to_string(s.state)).c_str(),
@@ -107,7 +116,8 @@ int main(int argc, char** argv) {
         static_cast<unsigned long long>(sched.monitor().near_misses()),
         static_cast<unsigned long long>(sched.monitor().missed()),
         static_cast<unsigned long long>(s.repeated), val_late, val_repeats, val_aborts,
-        val_late_starts, setup.realtime() ? "true" : "false");
+        val_late_starts, static_cast<unsigned long long>(silences),
+        setup.realtime() ? "true" : "false");
   } catch (const std::exception& e) {
     std::cerr << "rac-bench-alter-turnaround: " << e.what() << "\n";
     return 1;

@@ -179,9 +179,14 @@ ParseResult parse_request(std::span<const std::uint8_t> d, bool repeated) noexce
   if (m.seq == 0) return fail(ParseError::kBadSequence, "path request: seq is 0 (must be 1..255)");
   if ((m.status & ~kStatusMask) != 0)
     return fail(ParseError::kBadStatus, "path request: reserved status bits set");
-  m.pose.x = r.i24() * kPoseLinearLsb;
-  m.pose.y = r.i24() * kPoseLinearLsb;
-  m.pose.z = r.i24() * kPoseLinearLsb;
+  const std::int32_t lin[3] = {r.i24(), r.i24(), r.i24()};
+  for (std::int32_t v : lin) {
+    if (v < -kI24Limit)
+      return fail(ParseError::kValueOutOfRange, "path request: position beyond +-83886.07 mm");
+  }
+  m.pose.x = lin[0] * kPoseLinearLsb;
+  m.pose.y = lin[1] * kPoseLinearLsb;
+  m.pose.z = lin[2] * kPoseLinearLsb;
   const std::int32_t a[3] = {r.i16(), r.i16(), r.i16()};
   for (std::int32_t v : a) {
     if (v > kAngleLimit || v < -kAngleLimit) {
@@ -205,7 +210,12 @@ ParseResult parse_reply(std::span<const std::uint8_t> d) noexcept {
   if ((m.flags & ~kFlagMask) != 0)
     return fail(ParseError::kBadFlags, "path reply: reserved flag bits set");
   std::array<double, 6> v{};
-  for (double& x : v) x = r.i16() * kReplyLsb;
+  for (double& x : v) {
+    const std::int32_t counts = r.i16();
+    if (counts < -kI16Limit)
+      return fail(ParseError::kValueOutOfRange, "path reply: value beyond +-327.67");
+    x = counts * kReplyLsb;
+  }
   m.values = Increment::from(v);
   return good(m);
 }
@@ -307,6 +317,8 @@ std::string_view to_string(ParseError e) noexcept {
       return "bad host exception reason";
     case ParseError::kAngleOutOfRange:
       return "angle out of range";
+    case ParseError::kValueOutOfRange:
+      return "value out of range";
   }
   return "unknown parse error";
 }

@@ -172,6 +172,7 @@ enum class ParseError : std::uint8_t {
   kBadAbortCode,     // unknown abort code
   kBadReason,        // unknown host exception reason
   kAngleOutOfRange,  // pose angle beyond ±180 deg
+  kValueOutOfRange,  // the most negative integer (-32768, -8388608): outside the symmetric range
 };
 
 struct ParseResult {

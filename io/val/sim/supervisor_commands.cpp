@@ -68,6 +68,12 @@ std::vector<std::string> ValSimulator::run_command(std::string_view verb, std::s
   }
   if (verb == "EXECUTE" || verb == "EX") return execute_program(args);
   if (verb == "ABORT") return abort_program();
+  // The program's own NOALTER: ends the ALTER session normally (VAL sends NOALTER, no abort).
+  if (verb == "NOALTER") {
+    if (!active_) return {"*No program executing*"};
+    (void)end_session(std::nullopt);
+    return {"ALTER ended"};
+  }
   if (verb == "CALIBRATE") {
     if (active_) return {"*Program already executing*"};
     calibrated_ = true;
