@@ -165,6 +165,7 @@ class CellsimRun : public ::testing::Test {
     }
     if (stdout_ >= 0) ::close(stdout_);
   }
+  void alter_into_the_face(const std::string& clock);
   pid_t pid_ = -1;
   int stdin_ = -1, stdout_ = -1;
   std::string jr3_;
@@ -226,8 +227,9 @@ void answer_alter(rac::val::SerialLine& line, std::atomic<bool>& stop, std::atom
   }
 }
 
-TEST_F(CellsimRun, AlterIncrementsMoveTheArmIntoContactAndTheSensorFeelsIt) {
-  start(" --clock real --parts square-chamfered --baud 0");
+void CellsimRun::alter_into_the_face(const std::string& clock) {
+  start(" --parts square-chamfered --baud 0 " + clock);
+  if (HasFatalFailure()) return;
   rac::val::SerialLine alter = rac::val::SerialLine::open({links_["alter"], 38400});
   std::atomic<bool> stop{false};
   std::atomic<int> replies{0};
@@ -257,6 +259,14 @@ TEST_F(CellsimRun, AlterIncrementsMoveTheArmIntoContactAndTheSensorFeelsIt) {
   EXPECT_GT(fz_now() - fz_free, 10.0);  // pressing down: fz > 0 (about 15 lb/mm x 2 mm)
   stop = true;
   host.join();
+}
+
+TEST_F(CellsimRun, AlterIncrementsMoveTheArmIntoContactAndTheSensorFeelsIt) {
+  alter_into_the_face("--clock real");
+}
+
+TEST_F(CellsimRun, TheSameRunsLockStep) {
+  alter_into_the_face("--clock sim --clock-shm " + rac::rt::unique_shm_name("test-cellsim-clock"));
 }
 
 TEST_F(CellsimRun, LockStepMastersASimulatedClock) {
