@@ -4,8 +4,8 @@ add_library(rac_test_console_fixture STATIC console_fixture.cpp)
 target_link_libraries(rac_test_console_fixture PUBLIC rac_io_console rac_test_support PRIVATE rac_warnings)
 
 rac_add_gtest(rac_test_console_protocol
-  SOURCES test_line_protocol.cpp test_line_framer.cpp test_command_registry.cpp
-  LIBS rac_test_console_fixture LABELS unit)
+  SOURCES test_line_protocol.cpp test_line_framer.cpp test_command_registry.cpp test_job_runner.cpp
+  LIBS rac_test_console_fixture LABELS "unit;concurrency")
 
 rac_add_gtest(rac_test_console_server
   SOURCES test_console_server.cpp test_console_slow_clients.cpp test_console_socket_file.cpp
