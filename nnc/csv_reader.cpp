@@ -8,7 +8,7 @@
 
 namespace rac::nnc {
 namespace {
-constexpr std::size_t kMaxLine = 64 * 1024;
+constexpr std::size_t kMaxLine = std::size_t{64} * 1024;
 
 [[noreturn]] void fail(const CsvTable& t, std::size_t line, const std::string& reason) {
   throw CsvError(t.file, line, reason);
