@@ -6,8 +6,8 @@ rac_add_gtest(rac_test_val
           test_supervisor_terminal.cpp
   LIBS rac_valsim LABELS unit)
 rac_add_gtest(rac_test_alter_scheduler
-  SOURCES test_alter_scheduler_step.cpp
-  LIBS rac_cell LABELS unit)
+  SOURCES test_alter_scheduler_step.cpp test_val_simulator_lockstep.cpp
+  LIBS rac_cell rac_valsim LABELS unit)
 rac_add_gtest(rac_test_val_faults
   SOURCES test_alter_faults.cpp alter_link_fixture.cpp
   LIBS rac_cell rac_valsim LABELS fault TIMEOUT 60)

@@ -108,7 +108,7 @@ class ValSimulator {
                                                                             std::string_view args)>;
 
   /// @param alter       the robot side of the ALTER line (e.g. a pty master)
-  /// @param supervisor  the robot side of the supervisor line; may be a closed line (none)
+  /// @param supervisor  the robot side of the supervisor line (e.g. a pty master)
   /// @param clock       real clock (kRealTime) or the cell's SimClock (kLockStep)
   ValSimulator(ValSimConfig config, SerialLine alter, SerialLine supervisor, rt::Clock& clock,
                TimingMode mode);
