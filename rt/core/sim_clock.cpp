@@ -76,6 +76,8 @@ SimClock::Registration::Registration(Registration&& other) noexcept
 
 SimClock::Registration::~Registration() {
   if (shared_ == nullptr) return;
+  // A free slot says "running", so whoever claims it next is not taken for a sleeper.
+  shared_->slots[slot_].wake_at.store(kRunning, std::memory_order_release);
   shared_->slots[slot_].in_use.store(0, std::memory_order_release);
   shared_->waiters.fetch_add(1, std::memory_order_acq_rel);
   futex_wake_all(shared_->waiters);
@@ -91,7 +93,8 @@ SimClock::Registration SimClock::register_thread() {
   for (int i = 0; i < kMaxParticipants; ++i) {
     std::uint32_t expected = 0;
     auto& slot = s->slots[i];
-    slot.wake_at.store(kRunning, std::memory_order_relaxed);
+    // Touch a slot only once it is ours: writing wake_at of a slot another participant holds
+    // would mark that sleeper as running and stall the master for good.
     if (slot.in_use.compare_exchange_strong(expected, 1, std::memory_order_acq_rel)) {
       slot.pid.store(static_cast<std::int32_t>(::getpid()), std::memory_order_relaxed);
       slot.wake_at.store(kRunning, std::memory_order_release);

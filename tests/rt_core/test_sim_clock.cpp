@@ -59,3 +59,26 @@ TEST(SimClock, OpenRejectsForeignSegment) {
   auto m = rac::rt::Mapping::create_shm(name, sizeof(rac::rt::sim_clock_detail::Shared));
   EXPECT_THROW(SimClock::open(name), rac::rt::SharedMemoryError);
 }
+
+TEST(SimClock, RegisteringDoesNotDisturbASleepingParticipant) {
+  SimClock master = SimClock::create(rac::rt::unique_shm_name("clock"));
+  std::atomic<bool> asleep{false};
+  std::thread sleeper([&] {
+    auto reg = master.register_thread();
+    asleep = true;
+    (void)master.sleep_until(1000);
+  });
+  while (!asleep) std::this_thread::yield();
+  ASSERT_TRUE(master.wait_until_quiescent(5 * rac::rt::kNanosPerSecond));
+  std::thread late([&] {
+    auto reg = master.register_thread();  // must not mark the sleeper as running
+    (void)master.sleep_until(2000);
+  });
+  // Both now sleep; quiescence must be reached (it used to time out).
+  EXPECT_TRUE(master.wait_until_quiescent(5 * rac::rt::kNanosPerSecond));
+  master.advance_to(1000);
+  ASSERT_TRUE(master.wait_until_quiescent(5 * rac::rt::kNanosPerSecond));
+  master.advance_to(2000);
+  sleeper.join();
+  late.join();
+}

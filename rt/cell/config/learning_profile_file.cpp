@@ -31,6 +31,8 @@ void read_guards(TomlReader r, LearningGuards& g) {
   r.number("min_f_before_lb", g.min_f_before_lb, 0, 15);
   r.boolean("consistent_direction", g.consistent_direction);
   r.number("prune_duplicates_distance", g.prune_duplicates_distance, 0, 12);
+  r.boolean("reflex_when_unsure", g.reflex_when_unsure);
+  r.boolean("lateral_before_lift", g.lateral_before_lift);
   r.reject_unknown_keys();
 }
 

@@ -46,6 +46,31 @@ struct Run {
   }
 };
 
+// The primitive reflex: the motion that relieves the dominant component (relative to the
+// scaling's full scale), in the PKB's sign convention (fx > 0: the obstacle is on -X, move X+).
+nnc::Motion reflex_motion(const Wrench& w, const nnc::FtScaling& scaling) {
+  int axis = 0;
+  double best = -1;
+  for (int i = 0; i < 6; ++i) {
+    const double v = std::fabs(w[i]) / scaling.full_scale[static_cast<std::size_t>(i)];
+    if (v > best) {
+      best = v;
+      axis = i;
+    }
+  }
+  return nnc::motion_for(axis, w[axis] >= 0 ? +1 : -1);
+}
+
+// A lateral push (chamfer, rim, wall) felt while pressing: the motion away from it, if any.
+std::optional<nnc::Motion> lateral_relief(const Wrench& w) {
+  constexpr double kMinLateralLb = 1.0;
+  constexpr double kMinRatio = 0.3;  // lateral/fz; sliding friction on a flat face gives ~0.3 at most
+  const double lateral = std::hypot(w[0], w[1]);
+  if (lateral < kMinLateralLb || lateral < kMinRatio * std::max(w[2], 0.0)) return std::nullopt;
+  return std::fabs(w[0]) >= std::fabs(w[1]) ? nnc::motion_for(0, w[0] >= 0 ? +1 : -1)
+                                             : nnc::motion_for(1, w[1] >= 0 ? +1 : -1);
+}
+
 // Chooses the step's motion: exploration first (when on), then the free-space rule (when on),
 // then the network. `source` says which one decided, for the trace.
 std::optional<nnc::Motion> choose_motion(ProcedureContext& ctx, Explorer& explorer,
@@ -62,7 +87,18 @@ std::optional<nnc::Motion> choose_motion(ProcedureContext& ctx, Explorer& explor
   const auto prediction = ctx.nnc.predict(before.wrench);
   if (ctx.predict_time != nullptr) ctx.predict_time->record(ctx.nnc.stats().predict.last_ns);
   source = "nnc";
+  const auto& guards = ctx.profile.guards;
+  if (prediction.motion && *prediction.motion == nnc::Motion::kZPlus && guards.lateral_before_lift) {
+    if (auto lateral = lateral_relief(before.wrench)) {
+      source = "lateral";
+      return lateral;
+    }
+  }
   if (prediction.motion) return prediction.motion;
+  if (!free_space && guards.reflex_when_unsure) {
+    source = "reflex";
+    return reflex_motion(before.wrench, ctx.nnc.knowledge_base().scaling());
+  }
   if (free_space) {
     source = "default";  // nothing predicted in free space: keep descending
     return nnc::kInsertionMotion;
