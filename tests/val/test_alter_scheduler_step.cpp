@@ -235,6 +235,13 @@ TEST_F(AlterSchedulerStep, TwoStalledRepliesInARowAreNearMissesThatRaiseTheFault
   EXPECT_TRUE(has_event(LinkEventKind::kDeadlineFault));
 }
 
+TEST_F(AlterSchedulerStep, SendsAHostExceptionAtTheNextStep) {
+  start();
+  sched_.send_host_exception(val::HostExceptionReason::kOperatorStop);
+  EXPECT_EQ(sched_.step(10 * rt::kNanosPerMilli), StepResult::kIdle);
+  EXPECT_EQ(vals_.receive_as<val::HostException>().reason, val::HostExceptionReason::kOperatorStop);
+}
+
 TEST_F(AlterSchedulerStep, AStepAllocatesNothing) {
   start();
   for (std::uint64_t i = 1; i <= 8; ++i) push(i, {0.01 * static_cast<double>(i), 0, 0, 0, 0, 0});

@@ -79,6 +79,13 @@ void AlterScheduler::run(const std::atomic<bool>& stop) noexcept {
 
 StepResult AlterScheduler::step(rt::Nanos max_wait) noexcept {
   if (status_.state == LinkState::kLineBroken) return StepResult::kLineBroken;
+  if (const std::uint8_t reason = pending_exception_.exchange(0, std::memory_order_acq_rel);
+      reason != 0) {
+    std::array<std::uint8_t, val::kMaxFramedMessage> frame{};
+    const val::EncodeResult e = val::encode_framed(
+        val::HostException{static_cast<val::HostExceptionReason>(reason)}, frame);
+    if (e.ok()) (void)line_->write_all({frame.data(), e.size}, config_.timing.period);
+  }
   rt::Nanos now = clock_.now();
   const bool watching = status_.state == LinkState::kActive && !silence_reported_;
   const rt::Nanos silence_at = status_.last_request_at + config_.silence_timeout;

@@ -102,6 +102,11 @@ class AlterScheduler {
   [[nodiscard]] bool fault() const noexcept;
   /// Operator reset: clears the fault flag and the monitor's streaks.
   void clear_fault() noexcept;
+  /// Asks VAL to stop the program at once: the ALTER thread sends a host exception with
+  /// `reason` at its next step (VAL answers with an abort carrying last_applied).
+  void send_host_exception(val::HostExceptionReason reason) noexcept {
+    pending_exception_.store(static_cast<std::uint8_t>(reason), std::memory_order_release);
+  }
 
   // ---- host-side fault injection (one control thread) ----
   void inject_faults(const HostFaultPlan& plan) noexcept { faults_.publish(plan); }
@@ -168,6 +173,7 @@ class AlterScheduler {
   std::atomic<std::uint64_t> repeated_{0};
   std::atomic<std::uint64_t> aborts_{0};
   std::atomic<bool> stop_{false};
+  std::atomic<std::uint8_t> pending_exception_{0};  // val::HostExceptionReason, 0 = none
   rt::RtThread thread_;
 
   // ALTER thread only
