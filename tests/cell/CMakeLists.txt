@@ -1,4 +1,10 @@
 rac_add_gtest(rac_test_cell_units
   SOURCES test_safety.cpp test_inject_spec.cpp test_campaign_plan.cpp test_campaign_report.cpp
           test_rac_config.cpp
-  LIBS rac_cell LABELS unit)
+  LIBS rac_cell LABELS "unit;concurrency")
+# The whole pipeline (rac + cellsim as processes) on the lock-step clock, and faults injected
+# into it end to end.
+rac_add_gtest(rac_test_cell_pipeline
+  SOURCES test_campaign_e2e.cpp
+  LIBS nlohmann_json::nlohmann_json LABELS "integration;fault;pipeline" TIMEOUT 600)
+add_dependencies(rac_test_cell_pipeline rac cellsim)

@@ -281,9 +281,11 @@ bool ValSimulator::await_reply(rt::Nanos t0, rt::Nanos deadline, PathReply& repl
     timing_.reply_arrival = arrival - t0;
     return arrival <= deadline;
   }
-  // Lock-step: simulated arrival = t0 + W(request) + real host turnaround + W(reply).
-  const rt::Nanos turnaround = rt::real_clock().now() - sent_real;
-  const rt::Nanos sim_arrival = t0 + config_.alter.wire_time(kNominalRequestFrame) + turnaround +
+  // Lock-step: simulated arrival = t0 + W(request) + W(reply). The host's real turnaround is
+  // not charged: on a loaded machine pty delivery alone can take tens of milliseconds, and a
+  // simulated campaign must give the same result however busy the machine is. Deadline
+  // behaviour (late replies, repeats, aborts) is exercised on the real clock.
+  const rt::Nanos sim_arrival = t0 + config_.alter.wire_time(kNominalRequestFrame) +
                                 config_.alter.wire_time(static_cast<std::size_t>(arrival));
   timing_.reply_arrival = sim_arrival - t0;
   return sim_arrival <= deadline;

@@ -17,8 +17,10 @@
 //  - kLockStep (embedded in the simulated cell, which owns a SimClock): the caller calls
 //    run_cycle() at each ALTER cycle start; t0 = clock.now(). The request is written at once;
 //    the reply is awaited in real time for at most lockstep_reply_timeout; its simulated
-//    arrival is t0 + W(request) + the host's real turnaround + W(reply). The caller then
-//    advances simulated time to the next cycle start.
+//    arrival is t0 + W(request) + W(reply): the host's real turnaround is not charged, so a
+//    simulated campaign does not depend on the machine's load (deadline faults are tested on
+//    the real clock). A reply that never comes within the timeout is still late. The caller
+//    then advances simulated time to the next cycle start.
 //
 // Thread rule: one thread drives a ValSimulator (not thread safe). Not a real-time component
 // of the host: it may allocate (replies, history); its timing-critical path (pacing the

@@ -65,6 +65,20 @@ std::string event_text(const LinkEvent& e) {
   return buf;
 }
 
+// The simulated VAL's fault for a campaign fault (io/val/sim/fault_plan.hpp), or "".
+std::string val_fault(const InjectSpec& spec, std::uint64_t cycles_ahead) {
+  const std::string at = "@+" + std::to_string(cycles_ahead);
+  switch (spec.kind) {
+    case FaultKind::kAlterSqueeze: return "squeeze" + at + ":" + std::to_string(*spec.millis);
+    case FaultKind::kFrameCorrupt: return "badcheck" + at;
+    case FaultKind::kGarbage: return "garbage" + at + ":64";
+    case FaultKind::kDropRequest: return "drop" + at;
+    case FaultKind::kLineBreak: return "break" + at;
+    case FaultKind::kValSilent: return "silent" + at;
+    default: return "";
+  }
+}
+
 }  // namespace
 
 CellController::CellController(const RacConfig& config, CellProfile profile,
@@ -215,6 +229,7 @@ bool CellController::start_alter_session(const InsertionPlan& plan) {
     log_event("EXECUTE ALTER failed: " + r.error);
     return false;
   }
+  plan_val_faults();
   return motion_port_->wait_for_link(2 * rt::kNanosPerSecond);
 }
 
@@ -234,6 +249,23 @@ bool CellController::save_ekb(const nnc::KnowledgeBase& kb) {
   }
 }
 
+void CellController::plan_val_faults() {
+  // Cycle-numbered VAL faults go to the simulator once a session runs (its fault plan counts
+  // cycles within a session: "+K" from now).
+  std::lock_guard lock(step_faults_mutex_);
+  const std::uint64_t now = alter_->cycles_answered();
+  for (auto it = step_faults_.begin(); it != step_faults_.end();) {
+    if (!it->cycle || *it->cycle <= now) {
+      ++it;
+      continue;
+    }
+    const auto spec = val_fault(*it, *it->cycle - now);
+    const auto r = supervisor("FAULT " + spec);
+    log_event("inject " + it->text + " as VAL fault " + spec + (r.ok ? "" : " refused: " + r.error));
+    it = step_faults_.erase(it);
+  }
+}
+
 void CellController::before_step(int insertion, int step) {
   refresh_status();
   std::lock_guard lock(step_faults_mutex_);
@@ -244,9 +276,21 @@ void CellController::before_step(int insertion, int step) {
       ++it;
       continue;
     }
-    log_event("inject " + it->text);
     if (it->kind == FaultKind::kNncStall) {
+      log_event("inject " + it->text);
       clock_.sleep_until(clock_.now() + rt::from_millis(*it->millis));
+    } else if (const auto spec = val_fault(*it, 1); !spec.empty() && links_.simulated) {
+      // A supervisor exchange blocks on the line, not on the clock: leave the lock-step while
+      // it runs, or the simulator would wait for this thread instead of answering it.
+      const bool was_registered = worker_registration_.has_value();
+      worker_registration_.reset();
+      const auto r = supervisor("FAULT " + spec);
+      if (auto* sim = dynamic_cast<rt::SimClock*>(&clock_); sim != nullptr && was_registered) {
+        worker_registration_.emplace(sim->register_thread());
+      }
+      log_event("inject " + it->text + " as VAL fault " + spec + (r.ok ? "" : " refused: " + r.error));
+    } else {
+      log_event("inject " + it->text + ": not available on these links (the simulated sensor takes no run-time faults)");
     }
     it = step_faults_.erase(it);
   }
@@ -289,12 +333,11 @@ InsertionReport CellController::insert(const InsertionPlan& plan, int index) {
                        &predict_time_,
                        &retrain_time_};
   InsertionReport report;
-  {
-    // On the simulated clock the worker is a lock-step participant while it inserts.
-    std::optional<rt::SimClock::Registration> reg;
-    if (auto* sim = dynamic_cast<rt::SimClock*>(&clock_)) reg.emplace(sim->register_thread());
-    report = run_insertion(ctx, plan, index);
-  }
+  // On the simulated clock the worker is a lock-step participant while it inserts.
+  auto* sim = dynamic_cast<rt::SimClock*>(&clock_);
+  if (sim != nullptr) worker_registration_.emplace(sim->register_thread());
+  report = run_insertion(ctx, plan, index);
+  worker_registration_.reset();
   end_alter_session();
   refresh_status();
   return report;

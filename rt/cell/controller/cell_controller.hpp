@@ -43,6 +43,7 @@
 #include "rt/cell/safety/safety.hpp"
 #include "rt/cell/sampler/sampler.hpp"
 #include "rt/cell/sampler/steady_state_capture.hpp"
+#include "rt/core/sim_clock.hpp"
 
 namespace rac::cell {
 
@@ -128,6 +129,7 @@ class CellController {
   bool start_alter_session(const InsertionPlan& plan);
   void end_alter_session();
   void before_step(int insertion, int step);
+  void plan_val_faults();
   bool save_ekb(const nnc::KnowledgeBase& kb);
   void refresh_status();  // control thread
 
@@ -153,6 +155,7 @@ class CellController {
   rt::LatencyHistogram predict_time_;  // worker thread writes, reports read after
   rt::LatencyHistogram retrain_time_;
   bool biased_before_ = false;
+  std::optional<rt::SimClock::Registration> worker_registration_;  // lock-step, during insert()
   std::string current_parts_;
   std::mutex step_faults_mutex_;          // console thread adds, control thread fires
   std::vector<InjectSpec> step_faults_;  // insertion/step-triggered faults, not yet fired

@@ -20,7 +20,9 @@
 //   nnc-stall       insertion,step      ms      the NNC worker stalls before predicting
 //
 // Cycles count ALTER requests from the start of the campaign (1-based); insertions and
-// steps are 1-based as the report numbers them.
+// steps are 1-based as the report numbers them. alter-stall acts in real time: on the
+// lock-step simulated clock the simulator does not charge the host's turnaround, so use it
+// with --clock real.
 #include <cstdint>
 #include <optional>
 #include <stdexcept>
