@@ -54,15 +54,9 @@ AlterSchedulerConfig alter_config(const AlterConfig& a, int baud) {
 }
 
 std::string event_text(const LinkEvent& e) {
-  static constexpr const char* kNames[] = {"alter_started", "abort",     "noalter",  "silence",
-                                           "line_broken",   "near_miss", "late",     "deadline_fault",
-                                           "repeated",      "clamped",   "bad_message"};
-  const auto k = static_cast<std::size_t>(e.kind);
-  char buf[160];
-  std::snprintf(buf, sizeof buf, "t=%.3f link %s request=%llu code=%u value_us=%.1f",
-                rt::to_seconds(e.time), k < std::size(kNames) ? kNames[k] : "?",
-                static_cast<unsigned long long>(e.request_seq), e.code, rt::to_micros(e.value));
-  return buf;
+  char t[32];
+  std::snprintf(t, sizeof t, "t=%.3f link ", rt::to_seconds(e.time));
+  return t + describe(e);  // the scheduler's own wording (alter_events.cpp)
 }
 
 // The simulated VAL's fault for a campaign fault (io/val/sim/fault_plan.hpp), or "".
