@@ -14,7 +14,9 @@ if(RAC_SANITIZE STREQUAL "address")
   add_link_options(-fsanitize=address,undefined)
   add_compile_definitions(RAC_SANITIZED=1)
 elseif(RAC_SANITIZE STREQUAL "thread")
-  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  # GCC cannot instrument atomic_thread_fence; moodycamel's queues use fences and, under GCC,
+  # mark those functions no_sanitize("thread") themselves. Keep the warning, not the error.
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer -Wno-error=tsan)
   add_link_options(-fsanitize=thread)
   add_compile_definitions(RAC_SANITIZED=1 RAC_TSAN=1)
 elseif(NOT RAC_SANITIZE STREQUAL "")
