@@ -9,14 +9,19 @@ if(RAC_KEEP_ASSERTS)
   endforeach()
 endif()
 
+# GCC 12's flow warnings misfire on sanitizer-instrumented code (in fmt, libstdc++ strings);
+# in those builds they stay warnings, not errors. The plain build keeps them as errors.
+set(RAC_SANITIZER_NOISE -Wno-error=array-bounds -Wno-error=stringop-overflow -Wno-error=restrict
+                        -Wno-error=maybe-uninitialized -Wno-error=null-dereference)
 if(RAC_SANITIZE STREQUAL "address")
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
+                      ${RAC_SANITIZER_NOISE})
   add_link_options(-fsanitize=address,undefined)
   add_compile_definitions(RAC_SANITIZED=1)
 elseif(RAC_SANITIZE STREQUAL "thread")
   # GCC cannot instrument atomic_thread_fence; moodycamel's queues use fences and, under GCC,
   # mark those functions no_sanitize("thread") themselves. Keep the warning, not the error.
-  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer -Wno-error=tsan)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer -Wno-error=tsan ${RAC_SANITIZER_NOISE})
   add_link_options(-fsanitize=thread)
   add_compile_definitions(RAC_SANITIZED=1 RAC_TSAN=1)
 elseif(NOT RAC_SANITIZE STREQUAL "")
