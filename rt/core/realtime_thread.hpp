@@ -17,7 +17,7 @@ struct ThreadSetup {
   std::string name;                    // up to 15 characters (pthread_setname_np's limit)
   int cpu = -1;                        // -1: leave affinity alone
   int priority = 0;                    // SCHED_FIFO priority 1..99; 0: normal scheduling
-  std::size_t stack_prefault = 64 * 1024;  // bytes of stack touched so they never page-fault
+  std::size_t stack_prefault = std::size_t{64} * 1024;  // bytes of stack touched so they never page-fault
 };
 
 struct StepResult {

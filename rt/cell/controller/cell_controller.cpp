@@ -135,9 +135,9 @@ const RtStatus& CellController::start() {
   // campaign from starving the simulator on a two-core machine.
   const int sampler_prio = sim ? 0 : config_.threads.sampler_priority;
   const int alter_prio = sim ? 0 : config_.threads.alter_priority;
-  rt_.alter = alter_->start({"rac-alter", config_.threads.alter_cpu, alter_prio, 64 * 1024});
+  rt_.alter = alter_->start({"rac-alter", config_.threads.alter_cpu, alter_prio, std::size_t{64} * 1024});
   rt_.sampler = sampler_thread_->start(
-      {"rac-sampler", config_.threads.sampler_cpu, sampler_prio, 64 * 1024});
+      {"rac-sampler", config_.threads.sampler_cpu, sampler_prio, std::size_t{64} * 1024});
   drain_stop_.store(false);
   drain_ = std::thread([this] { drain_loop(); });
   char buf[200];
