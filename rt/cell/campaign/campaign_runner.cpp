@@ -10,6 +10,7 @@
 #include "rt/cell/config/rac_config.hpp"
 #include "rt/cell/controller/cell_controller.hpp"
 #include "rt/cell/faults/inject_spec.hpp"
+#include "rt/cell/insertion/insertion_procedure.hpp"
 #include "rt/core/rt_capability.hpp"
 #include "rt/core/shared_memory.hpp"
 #include "rt/core/sim_clock.hpp"
@@ -43,11 +44,7 @@ CampaignReport run_plan(CellController& cell, const CampaignPlan& plan, bool qui
     if (can_continue) {
       r = cell.insert(plan.insertions[i], index);
     } else {
-      r.index = index;
-      r.parts = plan.insertions[i].parts;
-      r.offset = plan.insertions[i].offset;
-      r.learning = plan.insertions[i].learning;
-      r.envelope = plan.insertions[i].envelope;
+      r = report_for(plan.insertions[i], index);
       r.result = "stopped";
       r.comment = "not run: the cell could not leave its safe state";
     }

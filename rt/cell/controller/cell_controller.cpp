@@ -291,12 +291,7 @@ void CellController::before_step(int insertion, int step) {
 }
 
 InsertionReport CellController::insert(const InsertionPlan& plan, int index) {
-  InsertionReport failed;
-  failed.index = index;
-  failed.parts = plan.parts;
-  failed.offset = plan.offset;
-  failed.learning = plan.learning;
-  failed.envelope = plan.envelope;
+  InsertionReport failed = report_for(plan, index);
   if (!safety_.motion_allowed()) {
     failed.result = result_for(safety_);
     failed.comment = "safe state before the insertion: " + safety_.describe_active();

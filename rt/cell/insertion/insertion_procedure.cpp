@@ -127,14 +127,20 @@ std::string result_for(const Safety& safety) {
   return "stopped";
 }
 
+InsertionReport report_for(const InsertionPlan& plan, int index) {
+  InsertionReport r;
+  r.index = index;
+  r.parts = plan.parts;
+  r.offset = plan.offset;
+  r.learning = plan.learning;
+  r.envelope = plan.envelope;
+  return r;
+}
+
 InsertionReport run_insertion(ProcedureContext& ctx, const InsertionPlan& plan, int index) {
   Run run;
+  run.report = report_for(plan, index);
   InsertionReport& rep = run.report;
-  rep.index = index;
-  rep.parts = plan.parts;
-  rep.offset = plan.offset;
-  rep.learning = plan.learning;
-  rep.envelope = plan.envelope;
   const rt::Nanos t_start = ctx.clock.now();
   ctx.nnc.begin_insertion(static_cast<std::uint32_t>(index), parse_state(plan.learning));
   const rt::Nanos processing_before = ctx.nnc.stats().processing_ns;

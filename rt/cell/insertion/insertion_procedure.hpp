@@ -48,6 +48,9 @@ struct ProcedureContext {
   rt::LatencyHistogram* retrain_time = nullptr;
 };
 
+/// A report for insertion `index` of `plan` that names it and has not run yet (result "stopped").
+InsertionReport report_for(const InsertionPlan& plan, int index);
+
 /// Runs insertion `index` (1-based) of `plan` from wherever the scenario placed the peg.
 InsertionReport run_insertion(ProcedureContext& ctx, const InsertionPlan& plan, int index);
 
