@@ -3,6 +3,7 @@
 #include <poll.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <iostream>
@@ -79,7 +80,26 @@ void run_real(val::ValSimulator& val, SimulatedCell& cell, jr3::DspEmulator& dsp
   sensor.join();
 }
 
-// Lock-step: one thread masters the simulated clock sample by sample.
+// How many DSP samples the master may run before it must hand the clock over again: up to the
+// next 1 ms supervisor poll, the next ALTER request, or the earliest participant's wake-up,
+// whichever comes first (at least one). Every participant sleeps until at least the end of the
+// batch, so none can observe the samples in between; batching them saves the futex round trip
+// per 125 µs sample that otherwise dominates a lock-step campaign.
+std::uint64_t samples_in_batch(const rt::SimClock& clock, rt::Nanos now, std::uint64_t tick,
+                               std::optional<rt::Nanos> next_cycle) {
+  std::uint64_t n = 8 - tick % 8;
+  const auto limit = [&](rt::Nanos at) {
+    const rt::Nanos ahead = at - now;
+    const auto samples =
+        ahead <= 0 ? 1 : static_cast<std::uint64_t>((ahead + kSamplePeriod - 1) / kSamplePeriod);
+    n = std::min(n, samples);
+  };
+  if (const auto wake = clock.earliest_wake()) limit(*wake);
+  if (next_cycle) limit(*next_cycle);
+  return n;
+}
+
+// Lock-step: one thread masters the simulated clock, in batches of samples.
 void run_lockstep(val::ValSimulator& val, SimulatedCell& cell, jr3::DspEmulator& dsp,
                   rt::SimClock& clock, rt::Nanos period) {
   rt::Nanos next_cycle = 0;
@@ -99,10 +119,10 @@ void run_lockstep(val::ValSimulator& val, SimulatedCell& cell, jr3::DspEmulator&
       val.service(0);
       if (tick % 800 == 0 && parent_gone()) break;
     }
-    ++tick;
+    std::uint64_t batch = 1;
     if (clock.participants() == 0) {
       // Nobody waits on simulated time: let it follow real time, a millisecond at a time.
-      if (tick % 8 == 0) {
+      if ((tick + 1) % 8 == 0) {
         real_next += 8 * kSamplePeriod;
         (void)rt::real_clock().sleep_until(real_next);
       }
@@ -112,9 +132,13 @@ void run_lockstep(val::ValSimulator& val, SimulatedCell& cell, jr3::DspEmulator&
         std::cerr << "cellsim: a simulated-clock participant is not waiting (1 s); going on"
                   << std::endl;
       }
+      batch = samples_in_batch(
+          clock, now, tick,
+          val.alter_active() ? std::optional<rt::Nanos>(next_cycle) : std::nullopt);
     }
-    dsp.step(to_raw(cell.sample()));
-    clock.advance_to(now + kSamplePeriod);
+    for (std::uint64_t i = 0; i < batch; ++i) dsp.step(to_raw(cell.sample()));
+    tick += batch;
+    clock.advance_to(now + static_cast<rt::Nanos>(batch) * kSamplePeriod);
   }
   clock.shut_down();
 }
