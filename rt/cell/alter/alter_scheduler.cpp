@@ -302,8 +302,11 @@ void AlterScheduler::send_reply(std::size_t request_bytes, rt::Nanos t_read) noe
       cycle < plan.corrupt_first + plan.corrupt_count) {
     out[reply_size_ - 1] ^= 0x5A;
   }
-  const val::IoResult w = line_->write_all({out.data(), reply_size_}, config_.timing.period);
+  // The reply is done when it is handed to the line. Read the clock before the write: once
+  // the last byte is out, a lock-step simulator may advance simulated time before this thread
+  // runs again, and that time is not the host's.
   const rt::Nanos done = clock_.now();
+  const val::IoResult w = line_->write_all({out.data(), reply_size_}, config_.timing.period);
   answered_.store(cycle, std::memory_order_release);
   ++status_.requests;
   if (w.status == IoStatus::kClosed || w.status == IoStatus::kError)

@@ -33,6 +33,8 @@ void read_guards(TomlReader r, LearningGuards& g) {
   r.number("prune_duplicates_distance", g.prune_duplicates_distance, 0, 12);
   r.boolean("reflex_when_unsure", g.reflex_when_unsure);
   r.boolean("lateral_before_lift", g.lateral_before_lift);
+  r.boolean("lateral_after_lift", g.lateral_after_lift);
+  r.boolean("reject_reversal", g.reject_reversal);
   r.reject_unknown_keys();
 }
 
@@ -82,7 +84,8 @@ CellProfile load_profile(const std::filesystem::path& file) {
   return p;
 }
 
-std::filesystem::path profile_path(const std::filesystem::path& config_dir, const std::string& name) {
+std::filesystem::path profile_path(const std::filesystem::path& config_dir,
+                                   const std::string& name) {
   if (name.find('/') != std::string::npos || name.ends_with(".toml")) return name;
   return config_dir / "profiles" / (name + ".toml");
 }

@@ -10,7 +10,7 @@
 //   [increments] linear_mm angular_deg
 //   [guards]     free_space_rule reject_contact_loss reject_lift min_f_before_lb
 //                consistent_direction prune_duplicates_distance reflex_when_unsure
-//                lateral_before_lift
+//                lateral_before_lift lateral_after_lift reject_reversal
 //   [exploration] enabled pitch_mm step_mm max_radius_mm contact_force_lb
 #include <filesystem>
 #include <string>
@@ -29,11 +29,16 @@ struct LearningGuards {
   double min_f_before_lb = 0;        // no credit unless F_before is at least this (noise floor)
   bool consistent_direction = false; // learn a lateral move only if it is away from the push
   double prune_duplicates_distance = 0;  // skip a pair this close (L1, scaled) to one with the same motion
+  bool reject_reversal = false;      // no credit for a lateral move undoing the last one on its axis
   bool reflex_when_unsure = false;   // no prediction (no category meets rho_a): relieve the dominant
                                      // component, the rule the PKB itself was formed by
   bool lateral_before_lift = false;  // a predicted Z+ while a lateral push is felt (a chamfer or a
                                      // rim) becomes the lateral motion away from it: lifting would
                                      // only start the Z+/Z- cycle of a flat face
+  bool lateral_after_lift = false;   // the same lateral motion, but only once a lift from such a
+                                     // contact came back to it (the Z+/Z- cycle has begun): the
+                                     // network's own answer is tried first, so a learnt lateral
+                                     // pair saves the lift and the way back down
 };
 
 /// Stage 3: search the face under force control until a chamfer or rim cue appears.

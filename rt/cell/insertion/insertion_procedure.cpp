@@ -64,18 +64,35 @@ nnc::Motion reflex_motion(const Wrench& w, const nnc::FtScaling& scaling) {
 // A lateral push (chamfer, rim, wall) felt while pressing: the motion away from it, if any.
 std::optional<nnc::Motion> lateral_relief(const Wrench& w) {
   constexpr double kMinLateralLb = 1.0;
-  constexpr double kMinRatio = 0.3;  // lateral/fz; sliding friction on a flat face gives ~0.3 at most
+  constexpr double kMinRatio =
+      0.3;  // lateral/fz; sliding friction on a flat face gives ~0.3 at most
   const double lateral = std::hypot(w[0], w[1]);
   if (lateral < kMinLateralLb || lateral < kMinRatio * std::max(w[2], 0.0)) return std::nullopt;
   return std::fabs(w[0]) >= std::fabs(w[1]) ? nnc::motion_for(0, w[0] >= 0 ? +1 : -1)
-                                             : nnc::motion_for(1, w[1] >= 0 ? +1 : -1);
+                                            : nnc::motion_for(1, w[1] >= 0 ? +1 : -1);
 }
+
+// Remembers a lift (Z+) made from a contact with a lateral cue, so that coming back down onto
+// the same kind of contact is recognised as the start of a Z+/Z- cycle.
+struct LiftMemory {
+  static constexpr int kRecentSteps = 3;  // the lift, the descent back, and the new contact
+  int steps_since_cue_lift = kRecentSteps + 1;
+
+  [[nodiscard]] bool recent() const { return steps_since_cue_lift <= kRecentSteps; }
+  void record(nnc::Motion motion, const Wrench& before) {
+    ++steps_since_cue_lift;
+    if (motion == nnc::Motion::kZPlus && lateral_relief(before)) steps_since_cue_lift = 0;
+    if (nnc::is_linear(motion) && !nnc::is_along_insertion_axis(motion)) {
+      steps_since_cue_lift = kRecentSteps + 1;  // a lateral move was tried: the cycle is broken
+    }
+  }
+};
 
 // Chooses the step's motion: exploration first (when on), then the free-space rule (when on),
 // then the network. `source` says which one decided, for the trace.
 std::optional<nnc::Motion> choose_motion(ProcedureContext& ctx, Explorer& explorer,
                                          const SteadyReading& before, bool free_space,
-                                         std::string& source) {
+                                         const LiftMemory& lifts, std::string& source) {
   if (auto m = explorer.next(before.wrench, free_space)) {
     source = "explore";
     return m;
@@ -88,7 +105,9 @@ std::optional<nnc::Motion> choose_motion(ProcedureContext& ctx, Explorer& explor
   if (ctx.predict_time != nullptr) ctx.predict_time->record(ctx.nnc.stats().predict.last_ns);
   source = "nnc";
   const auto& guards = ctx.profile.guards;
-  if (prediction.motion && *prediction.motion == nnc::Motion::kZPlus && guards.lateral_before_lift) {
+  const bool lateral_now =
+      guards.lateral_before_lift || (guards.lateral_after_lift && lifts.recent());
+  if (prediction.motion && *prediction.motion == nnc::Motion::kZPlus && lateral_now) {
     if (auto lateral = lateral_relief(before.wrench)) {
       source = "lateral";
       return lateral;
@@ -171,6 +190,8 @@ InsertionReport run_insertion(ProcedureContext& ctx, const InsertionPlan& plan, 
 
   Explorer explorer(ctx.profile.exploration, ctx.profile.increments);
   OscillationDetector oscillation(static_cast<std::size_t>(ctx.insertion.oscillation_steps));
+  LiftMemory lifts;
+  std::optional<nnc::Motion> previous_lateral;  // for the reversal guard
   bool done = false;
   for (int step = 1; !done; ++step) {
     if (ctx.before_step) ctx.before_step(index, step);
@@ -189,7 +210,7 @@ InsertionReport run_insertion(ProcedureContext& ctx, const InsertionPlan& plan, 
     }
     const bool free_space = run.before.wrench.norm() < ctx.insertion.free_space_lb;
     std::string source;
-    const auto motion = choose_motion(ctx, explorer, run.before, free_space, source);
+    const auto motion = choose_motion(ctx, explorer, run.before, free_space, lifts, source);
     if (!motion) {
       done = finish(run, "stopped", "the network gave no motion for a contact pattern");
       break;
@@ -199,6 +220,7 @@ InsertionReport run_insertion(ProcedureContext& ctx, const InsertionPlan& plan, 
       done = finish(run, result_for(ctx.safety), "move failed: " + ctx.safety.describe_active());
       break;
     }
+    lifts.record(*motion, run.before.wrench);
     const Pose pose_before = run.pose;
     run.pose = *pose;
     ++rep.total_motions;
@@ -225,7 +247,9 @@ InsertionReport run_insertion(ProcedureContext& ctx, const InsertionPlan& plan, 
 
     const GuardVerdict verdict =
         check_guards(ctx.profile.guards, ctx.insertion, run.before, *motion, *after, pose_before,
-                     run.pose, ctx.nnc.knowledge_base());
+                     run.pose, ctx.nnc.knowledge_base(), previous_lateral);
+    if (nnc::is_linear(*motion) && !nnc::is_along_insertion_axis(*motion))
+      previous_lateral = *motion;
     // A guard's veto (or an exploration step, which never teaches) turns the step into a
     // recall: observe() then sees it as not creditable, which its rules never learn from.
     const bool creditable = verdict.allows && source != "explore";
@@ -233,7 +257,8 @@ InsertionReport run_insertion(ProcedureContext& ctx, const InsertionPlan& plan, 
         ctx.nnc.observe(run.before.wrench, *motion, after->wrench, free_space || !creditable);
     trace.f_before = outcome.selection.f_before;
     trace.f_after = outcome.selection.f_after;
-    trace.decision = source == "explore" ? "explore" : std::string(nnc::to_string(outcome.selection.decision));
+    trace.decision =
+        source == "explore" ? "explore" : std::string(nnc::to_string(outcome.selection.decision));
     trace.reason = verdict.allows || outcome.selection.decision != nnc::Decision::kRecall
                        ? std::string(nnc::to_string(outcome.selection.reason))
                        : verdict.reason;

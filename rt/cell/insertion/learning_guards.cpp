@@ -23,12 +23,19 @@ bool moves_with_the_cue(nnc::Motion motion, const Wrench& w) {
          (std::fabs(moment) > kDirectionLb && moment * sign > 0);
 }
 
-bool duplicate(const nnc::KnowledgeBase& kb, const Wrench& before, nnc::Motion motion, double distance) {
+bool duplicate(const nnc::KnowledgeBase& kb, const Wrench& before, nnc::Motion motion,
+               double distance) {
   const auto scaled = kb.scaling().scale(before);
   for (const auto& pair : kb.pairs()) {
-    if (pair.motion == motion && (pair.pattern - scaled.values).cwiseAbs().sum() < distance) return true;
+    if (pair.motion == motion && (pair.pattern - scaled.values).cwiseAbs().sum() < distance)
+      return true;
   }
   return false;
+}
+
+bool reverses(nnc::Motion motion, std::optional<nnc::Motion> previous) {
+  return previous && nnc::axis_of(motion) == nnc::axis_of(*previous) &&
+         nnc::sign_of(motion) != nnc::sign_of(*previous);
 }
 
 }  // namespace
@@ -36,7 +43,8 @@ bool duplicate(const nnc::KnowledgeBase& kb, const Wrench& before, nnc::Motion m
 GuardVerdict check_guards(const LearningGuards& g, const InsertionConfig& insertion,
                           const SteadyReading& before, nnc::Motion motion,
                           const SteadyReading& after, const Pose& pose_before,
-                          const Pose& pose_after, const nnc::KnowledgeBase& kb) {
+                          const Pose& pose_after, const nnc::KnowledgeBase& kb,
+                          std::optional<nnc::Motion> previous_lateral) {
   if (g.reject_contact_loss && after.wrench.norm() < insertion.free_space_lb) {
     return {false, "guard: contact lost, not relieved"};
   }
@@ -50,7 +58,11 @@ GuardVerdict check_guards(const LearningGuards& g, const InsertionConfig& insert
   if (g.consistent_direction && !moves_with_the_cue(motion, before.wrench)) {
     return {false, "guard: motion not away from the contact"};
   }
-  if (g.prune_duplicates_distance > 0 && duplicate(kb, before.wrench, motion, g.prune_duplicates_distance)) {
+  if (g.reject_reversal && reverses(motion, previous_lateral)) {
+    return {false, "guard: reverses the last lateral move (crossed the axis)"};
+  }
+  if (g.prune_duplicates_distance > 0 &&
+      duplicate(kb, before.wrench, motion, g.prune_duplicates_distance)) {
     return {false, "guard: duplicate of a known pair"};
   }
   return {};

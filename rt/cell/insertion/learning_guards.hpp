@@ -8,7 +8,11 @@
 //  - noise floor: F_before too small for a 10% drop to mean anything;
 //  - direction: a lateral motion that does not move away from the push (force) or toward the
 //    hole (rim moment) cannot be what relieved the contact;
-//  - duplicates: the pattern is already known with the same motion.
+//  - duplicates: the pattern is already known with the same motion;
+//  - reversal: a lateral move that undoes the last lateral move on its axis corrects our own
+//    overshoot across the hole's axis; the pattern says nothing about which side the hole is
+//    on, so learning it would give the X+/X- limit cycles of learnt pairs crossing the axis.
+#include <optional>
 #include <string>
 
 #include "nnc/knowledge_base.hpp"
@@ -27,6 +31,7 @@ struct GuardVerdict {
 GuardVerdict check_guards(const LearningGuards& guards, const InsertionConfig& insertion,
                           const SteadyReading& before, nnc::Motion motion,
                           const SteadyReading& after, const Pose& pose_before,
-                          const Pose& pose_after, const nnc::KnowledgeBase& kb);
+                          const Pose& pose_after, const nnc::KnowledgeBase& kb,
+                          std::optional<nnc::Motion> previous_lateral = std::nullopt);
 
 }  // namespace rac::cell
