@@ -14,6 +14,7 @@ add_library(rac_cell STATIC
   controller/cell_controller.cpp
   controller/sampler_sensor_port.cpp
   controller/sampler_thread.cpp
+  insertion/contact_cues.cpp
   insertion/exploration.cpp
   insertion/insertion_procedure.cpp
   insertion/learning_guards.cpp

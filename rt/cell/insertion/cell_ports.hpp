@@ -11,16 +11,16 @@
 
 namespace rac::cell {
 
-using Wrench = nnc::Wrench;                   // fx fy fz [lb], mx my mz [lb·in]
-using Pose = Eigen::Matrix<double, 6, 1>;     // x y z [mm], rx ry rz [deg] as VAL reports it
+using Wrench = nnc::Wrench;                // fx fy fz [lb], mx my mz [lb·in]
+using Pose = Eigen::Matrix<double, 6, 1>;  // x y z [mm], rx ry rz [deg] as VAL reports it
 
 /// The spatial pattern after a move: the steady wrench, its spread over the capture window,
 /// and the largest force magnitude seen while the arm moved (the sampler watches every sample).
 struct SteadyReading {
   Wrench wrench = Wrench::Zero();
   Wrench spread = Wrench::Zero();
-  bool steady = true;             // spread within the configured bound
-  double peak_during_move_lb = 0; // max |F| over the move and the settle time
+  bool steady = true;              // spread within the configured bound
+  double peak_during_move_lb = 0;  // max |F| over the move and the settle time
 };
 
 class SensorPort {

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "rt/cell/insertion/contact_cues.hpp"
+
 namespace rac::cell {
 
 Explorer::Explorer(const ExplorationConfig& config, const nnc::MotionIncrements& increments)
@@ -14,19 +16,10 @@ void Explorer::reset() {
   searching_ = exhausted_ = false;
 }
 
-bool Explorer::lateral_cue(const Wrench& w) const {
-  const double lateral = std::hypot(w[0], w[1]);
-  const double fz = std::max(w[2], 0.0);
-  // Moments about the tip centre appear when only an edge or a corner touches (a rim or a
-  // chamfer); pressing flat on the face gives none.
-  const double moment = std::max({std::fabs(w[3]), std::fabs(w[4]), std::fabs(w[5])});
-  return (lateral > config_.cue_lateral_lb && lateral > config_.cue_ratio * fz) ||
-         moment > 2.0 * config_.cue_lateral_lb;
-}
-
 std::optional<nnc::Motion> Explorer::next(const Wrench& steady, bool free_space) {
   if (!config_.enabled || exhausted_) return std::nullopt;
-  if (free_space || lateral_cue(steady)) return std::nullopt;  // descend, or the NNC's turn
+  if (free_space || has_lateral_cue(steady, config_.cue_lateral_lb, config_.cue_ratio))
+    return std::nullopt;  // descend, or the NNC's turn
   searching_ = true;
   // Hold the contact force in a band: too light and the tip lifts off the face (a lateral
   // step would then be made in free space), too hard and friction grows.
@@ -48,8 +41,10 @@ std::optional<nnc::Motion> Explorer::next(const Wrench& steady, bool free_space)
   const struct {
     nnc::Motion m;
     double dx, dy;
-  } options[] = {{nnc::Motion::kXPlus, s, 0}, {nnc::Motion::kXMinus, -s, 0},
-                 {nnc::Motion::kYPlus, 0, s}, {nnc::Motion::kYMinus, 0, -s}};
+  } options[] = {{nnc::Motion::kXPlus, s, 0},
+                 {nnc::Motion::kXMinus, -s, 0},
+                 {nnc::Motion::kYPlus, 0, s},
+                 {nnc::Motion::kYMinus, 0, -s}};
   auto best = options[0];
   double best_d = 1e9;
   for (const auto& o : options) {

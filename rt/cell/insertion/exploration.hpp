@@ -32,7 +32,6 @@ class Explorer {
   [[nodiscard]] bool exhausted() const noexcept { return exhausted_; }
 
  private:
-  [[nodiscard]] bool lateral_cue(const Wrench& w) const;
   ExplorationConfig config_;
   nnc::MotionIncrements increments_;
   double x_ = 0, y_ = 0;  // commanded offset from the search start [mm]

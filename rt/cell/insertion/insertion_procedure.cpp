@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "nnc/learning_state.hpp"
+#include "rt/cell/insertion/contact_cues.hpp"
 #include "rt/cell/insertion/learning_guards.hpp"
 #include "rt/cell/insertion/oscillation_detector.hpp"
 
@@ -59,17 +60,6 @@ nnc::Motion reflex_motion(const Wrench& w, const nnc::FtScaling& scaling) {
     }
   }
   return nnc::motion_for(axis, w[axis] >= 0 ? +1 : -1);
-}
-
-// A lateral push (chamfer, rim, wall) felt while pressing: the motion away from it, if any.
-std::optional<nnc::Motion> lateral_relief(const Wrench& w) {
-  constexpr double kMinLateralLb = 1.0;
-  constexpr double kMinRatio =
-      0.3;  // lateral/fz; sliding friction on a flat face gives ~0.3 at most
-  const double lateral = std::hypot(w[0], w[1]);
-  if (lateral < kMinLateralLb || lateral < kMinRatio * std::max(w[2], 0.0)) return std::nullopt;
-  return std::fabs(w[0]) >= std::fabs(w[1]) ? nnc::motion_for(0, w[0] >= 0 ? +1 : -1)
-                                            : nnc::motion_for(1, w[1] >= 0 ? +1 : -1);
 }
 
 // Remembers a lift (Z+) made from a contact with a lateral cue, so that coming back down onto

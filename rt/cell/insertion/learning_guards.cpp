@@ -2,26 +2,12 @@
 
 #include <cmath>
 
+#include "rt/cell/insertion/contact_cues.hpp"
+
 namespace rac::cell {
 namespace {
 
-constexpr double kLiftMm = 0.05;      // a rise of the tip beyond encoder noise
-constexpr double kDirectionLb = 0.3;  // a component this large has a meaningful sign
-
-// Does a lateral motion move away from the push, or toward the hole a rim moment points to?
-// Sign convention: the wrench is what the environment exerts on the peg about its tip. A wall
-// on the -X side pushes with fx > 0 (move X+); resting on the rim with the support on the -X
-// side of the tip gives my = -x_c·fz > 0 (the hole is at +X: move X+); likewise fy > 0 or
-// mx < 0 point to Y+.
-bool moves_with_the_cue(nnc::Motion motion, const Wrench& w) {
-  const int axis = nnc::axis_of(motion);
-  const int sign = nnc::sign_of(motion);
-  if (axis > 1) return true;  // Z and rotations: no lateral direction to check
-  const double force = axis == 0 ? w[0] : w[1];
-  const double moment = axis == 0 ? w[4] : -w[3];
-  return (std::fabs(force) > kDirectionLb && force * sign > 0) ||
-         (std::fabs(moment) > kDirectionLb && moment * sign > 0);
-}
+constexpr double kLiftMm = 0.05;  // a rise of the tip beyond encoder noise
 
 bool duplicate(const nnc::KnowledgeBase& kb, const Wrench& before, nnc::Motion motion,
                double distance) {

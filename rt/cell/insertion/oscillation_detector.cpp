@@ -4,7 +4,8 @@
 
 namespace rac::cell {
 
-OscillationDetector::OscillationDetector(std::size_t window, double progress_mm, std::size_t min_reversals)
+OscillationDetector::OscillationDetector(std::size_t window, double progress_mm,
+                                         std::size_t min_reversals)
     : window_(std::max<std::size_t>(window, 4)),
       progress_mm_(progress_mm),
       min_reversals_(min_reversals == 0 ? std::max<std::size_t>(window, 4) / 4 : min_reversals),

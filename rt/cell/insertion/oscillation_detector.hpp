@@ -14,7 +14,8 @@ namespace rac::cell {
 class OscillationDetector {
  public:
   /// @param window steps looked at (>= 4); @param progress_mm depth gain that counts as progress
-  explicit OscillationDetector(std::size_t window, double progress_mm = 0.2, std::size_t min_reversals = 0);
+  explicit OscillationDetector(std::size_t window, double progress_mm = 0.2,
+                               std::size_t min_reversals = 0);
 
   /// Records one step (its motion and the depth below the top face after it [mm]).
   /// @return true when the last `window` steps oscillate.
