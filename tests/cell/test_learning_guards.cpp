@@ -1,6 +1,7 @@
 // The learning guards: each one vetoes exactly the credit it names and nothing else.
 #include <gtest/gtest.h>
 
+#include "rt/cell/insertion/contact_cues.hpp"
 #include "rt/cell/insertion/learning_guards.hpp"
 
 namespace rac::cell {
@@ -99,6 +100,39 @@ TEST(LearningGuards, TheOriginalProfileHasNoGuards) {
   lost.motion = Motion::kXMinus;
   lost.previous_lateral = Motion::kXPlus;
   EXPECT_TRUE(check(LearningGuards{}, lost).allows);
+}
+
+}  // namespace
+}  // namespace rac::cell
+
+namespace rac::cell {
+namespace {
+
+Wrench wrench(double fx, double fy, double fz, double mx = 0, double my = 0, double mz = 0) {
+  Wrench w;
+  w << fx, fy, fz, mx, my, mz;
+  return w;
+}
+
+TEST(ContactCues, ReliefMovesAwayFromTheLargerLateralPush) {
+  EXPECT_EQ(lateral_relief(wrench(3, 1, 4)), nnc::Motion::kXPlus);  // chamfer on the -X side
+  EXPECT_EQ(lateral_relief(wrench(-1, -3, 4)), nnc::Motion::kYMinus);
+  EXPECT_EQ(lateral_relief(wrench(0.8, 0, 0.5)), std::nullopt) << "below 1 lb: too weak";
+  EXPECT_EQ(lateral_relief(wrench(1.2, 0, 6)), std::nullopt) << "below 0.3 fz: sliding friction";
+}
+
+TEST(ContactCues, AFlatFaceGivesNoCueButAnEdgeOrAChamferDoes) {
+  EXPECT_FALSE(has_lateral_cue(wrench(0.5, 0.3, 3), 1.0, 0.5));     // pressing on the face
+  EXPECT_TRUE(has_lateral_cue(wrench(2, 0, 3), 1.0, 0.5));          // the chamfer pushes sideways
+  EXPECT_TRUE(has_lateral_cue(wrench(0, 0, 3, 0, 2.5), 1.0, 0.5));  // the rim: a moment only
+}
+
+TEST(ContactCues, DirectionFollowsTheForceOrTheRimMoment) {
+  EXPECT_TRUE(moves_with_the_cue(nnc::Motion::kXPlus, wrench(2, 0, 3)));
+  EXPECT_FALSE(moves_with_the_cue(nnc::Motion::kXMinus, wrench(2, 0, 3)));
+  EXPECT_TRUE(
+      moves_with_the_cue(nnc::Motion::kYPlus, wrench(0, 0, 3, -1, 0)));  // mx < 0: hole at +Y
+  EXPECT_TRUE(moves_with_the_cue(nnc::Motion::kRzPlus, wrench(2, 0, 3))) << "rotations: no check";
 }
 
 }  // namespace
