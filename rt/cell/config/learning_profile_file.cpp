@@ -34,6 +34,7 @@ void read_guards(TomlReader r, LearningGuards& g) {
   r.boolean("reflex_when_unsure", g.reflex_when_unsure);
   r.boolean("lateral_before_lift", g.lateral_before_lift);
   r.boolean("lateral_after_lift", g.lateral_after_lift);
+  r.boolean("twist_after_lift", g.twist_after_lift);
   r.boolean("reject_reversal", g.reject_reversal);
   r.reject_unknown_keys();
 }

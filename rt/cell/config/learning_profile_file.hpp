@@ -10,7 +10,7 @@
 //   [increments] linear_mm angular_deg
 //   [guards]     free_space_rule reject_contact_loss reject_lift min_f_before_lb
 //                consistent_direction prune_duplicates_distance reflex_when_unsure
-//                lateral_before_lift lateral_after_lift reject_reversal
+//                lateral_before_lift lateral_after_lift twist_after_lift reject_reversal
 //   [exploration] enabled pitch_mm step_mm max_radius_mm contact_force_lb
 #include <filesystem>
 #include <string>
@@ -23,15 +23,18 @@ namespace rac::cell {
 
 /// Guards the original did not have (all off in `original`).
 struct LearningGuards {
-  bool free_space_rule = false;      // in free space descend (Z-) by rule, not by the network
-  bool reject_contact_loss = false;  // no credit when the force fell because contact was lost
-  bool reject_lift = false;          // no credit when the step lifted the tip (X/Y leak into Z)
-  double min_f_before_lb = 0;        // no credit unless F_before is at least this (noise floor)
-  bool consistent_direction = false; // learn a lateral move only if it is away from the push
-  double prune_duplicates_distance = 0;  // skip a pair this close (L1, scaled) to one with the same motion
-  bool reject_reversal = false;      // no credit for a lateral move undoing the last one on its axis
-  bool reflex_when_unsure = false;   // no prediction (no category meets rho_a): relieve the dominant
-                                     // component, the rule the PKB itself was formed by
+  bool free_space_rule = false;       // in free space descend (Z-) by rule, not by the network
+  bool reject_contact_loss = false;   // no credit when the force fell because contact was lost
+  bool reject_lift = false;           // no credit when the step lifted the tip (X/Y leak into Z)
+  double min_f_before_lb = 0;         // no credit unless F_before is at least this (noise floor)
+  bool consistent_direction = false;  // learn a lateral move only if it is away from the push
+  double prune_duplicates_distance =
+      0;                          // skip a pair this close (L1, scaled) to one with the same motion
+  bool twist_after_lift = false;  // likewise Rz toward relieving mz when the contact twists
+                                  // the peg (a square peg turned against its hole)
+  bool reject_reversal = false;   // no credit for a lateral move undoing the last one on its axis
+  bool reflex_when_unsure = false;  // no prediction (no category meets rho_a): relieve the dominant
+                                    // component, the rule the PKB itself was formed by
   bool lateral_before_lift = false;  // a predicted Z+ while a lateral push is felt (a chamfer or a
                                      // rim) becomes the lateral motion away from it: lifting would
                                      // only start the Z+/Z- cycle of a flat face
@@ -64,6 +67,7 @@ struct CellProfile {
 /// Reads config/profiles/<name>.toml (or a path). @throw ConfigError with key and reason.
 CellProfile load_profile(const std::filesystem::path& file);
 /// The file of a profile name in a config dir: <dir>/profiles/<name>.toml.
-std::filesystem::path profile_path(const std::filesystem::path& config_dir, const std::string& name);
+std::filesystem::path profile_path(const std::filesystem::path& config_dir,
+                                   const std::string& name);
 
 }  // namespace rac::cell

@@ -8,7 +8,9 @@ namespace {
 constexpr double kReliefMinLateralLb = 1.0;
 constexpr double kReliefMinRatio =
     0.3;  // lateral/fz: sliding friction on a flat face gives ~0.3 at most
-constexpr double kDirectionLb = 0.3;  // a component this large has a meaningful sign
+constexpr double kTwistMinLbIn = 1.0;
+constexpr double kTwistMinRatio = 0.5;  // |mz| [lb·in] / lateral push [lb]
+constexpr double kDirectionLb = 0.3;    // a component this large has a meaningful sign
 }  // namespace
 
 bool has_lateral_cue(const Wrench& w, double min_lateral_lb, double min_ratio) {
@@ -25,6 +27,14 @@ std::optional<nnc::Motion> lateral_relief(const Wrench& w) {
   }
   return std::fabs(w[0]) >= std::fabs(w[1]) ? nnc::motion_for(0, w[0] >= 0 ? +1 : -1)
                                             : nnc::motion_for(1, w[1] >= 0 ? +1 : -1);
+}
+
+std::optional<nnc::Motion> twist_relief(const Wrench& w) {
+  const double mz = w[5];
+  if (std::fabs(mz) < kTwistMinLbIn || std::fabs(mz) < kTwistMinRatio * std::hypot(w[0], w[1])) {
+    return std::nullopt;
+  }
+  return nnc::motion_for(5, mz >= 0 ? +1 : -1);
 }
 
 bool moves_with_the_cue(nnc::Motion motion, const Wrench& w) {

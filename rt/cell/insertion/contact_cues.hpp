@@ -23,6 +23,11 @@ namespace rac::cell {
 /// larger component, or nullopt when the push is too weak to tell from sliding friction.
 [[nodiscard]] std::optional<nnc::Motion> lateral_relief(const Wrench& w);
 
+/// A twist felt while pressing (a square peg's corners on the chamfer of a hole turned against
+/// it): Rz toward relieving mz, when |mz| is at least 1 lb·in and at least half the lateral push
+/// (a round peg's friction gives a few tenths of a lb·in at most). Else nullopt.
+[[nodiscard]] std::optional<nnc::Motion> twist_relief(const Wrench& w);
+
 /// Does this motion move away from the push (force) or toward the hole a rim moment points to?
 /// Z motions and rotations have no lateral direction to check: always true.
 [[nodiscard]] bool moves_with_the_cue(nnc::Motion motion, const Wrench& w);

@@ -71,9 +71,12 @@ struct LiftMemory {
   [[nodiscard]] bool recent() const { return steps_since_cue_lift <= kRecentSteps; }
   void record(nnc::Motion motion, const Wrench& before) {
     ++steps_since_cue_lift;
-    if (motion == nnc::Motion::kZPlus && lateral_relief(before)) steps_since_cue_lift = 0;
-    if (nnc::is_linear(motion) && !nnc::is_along_insertion_axis(motion)) {
-      steps_since_cue_lift = kRecentSteps + 1;  // a lateral move was tried: the cycle is broken
+    if (motion == nnc::Motion::kZPlus && (lateral_relief(before) || twist_relief(before))) {
+      steps_since_cue_lift = 0;
+    }
+    if (!nnc::is_along_insertion_axis(motion)) {
+      steps_since_cue_lift =
+          kRecentSteps + 1;  // a lateral move or a twist was tried: the cycle is broken
     }
   }
 };
@@ -98,6 +101,11 @@ std::optional<nnc::Motion> choose_motion(ProcedureContext& ctx, Explorer& explor
   const bool lateral_now =
       guards.lateral_before_lift || (guards.lateral_after_lift && lifts.recent());
   if (prediction.motion && *prediction.motion == nnc::Motion::kZPlus && lateral_now) {
+    if (auto twist = twist_relief(before.wrench);
+        twist && guards.twist_after_lift && lifts.recent()) {
+      source = "twist";
+      return twist;
+    }
     if (auto lateral = lateral_relief(before.wrench)) {
       source = "lateral";
       return lateral;
