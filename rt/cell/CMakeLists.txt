@@ -32,7 +32,7 @@ target_compile_definitions(rac_cell PRIVATE RAC_SOURCE_CONFIG_DIR="${PROJECT_SOU
 add_subdirectory(sampler)  # the 8 kHz JR3 sampler loop
 add_subdirectory(alter)    # the 28 ms ALTER scheduler
 
-add_executable(rac app/rac_main.cpp app/campaign_command.cpp app/console_commands.cpp app/run_command.cpp)
+add_executable(rac app/rac_main.cpp app/campaign_command.cpp app/compare_command.cpp app/console_commands.cpp app/run_command.cpp)
 target_link_libraries(rac PRIVATE rac_cell CLI11::CLI11 rac_warnings)
 
 add_executable(rac-latency tools/rac_latency.cpp)

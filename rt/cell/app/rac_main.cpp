@@ -3,10 +3,12 @@
 //   rac doctor                                   the machine's real-time capabilities
 //   rac campaign FILE.toml --report out.json     a campaign on the simulated cell
 //   rac run                                      the daemon with its operator console
+//   rac compare A.json B.json [--plots DIR]      two reports of one campaign side by side
 #include <CLI/CLI.hpp>
 #include <iostream>
 
 #include "rt/cell/app/campaign_command.hpp"
+#include "rt/cell/app/compare_command.hpp"
 #include "rt/cell/app/run_command.hpp"
 #include "rt/cell/doctor.hpp"
 
@@ -18,9 +20,12 @@ int main(int argc, char** argv) {
   campaign.add_to(app);
   rac::cell::RunCommand run;
   run.add_to(app);
+  rac::cell::CompareCommand compare;
+  compare.add_to(app);
   CLI11_PARSE(app, argc, argv);
   if (doctor->parsed()) return rac::cell::run_doctor(std::cout);
   if (campaign.parsed()) return campaign.run();
   if (run.parsed()) return run.run();
+  if (compare.parsed()) return compare.run();
   return 0;
 }

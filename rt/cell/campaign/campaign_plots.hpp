@@ -15,8 +15,11 @@ namespace rac::cell {
 std::vector<std::filesystem::path> write_plots(const std::filesystem::path& dir,
                                                const CampaignReport& report);
 
-/// Side-by-side plot of several reports of the same campaign (e.g. profile original vs rac):
-/// alignment motions per insertion, one line per report.
+/// Side-by-side plot of several reports of the same campaign (e.g. profile original vs rac),
+/// dir/comparison.png: alignment motions per insertion, one curve per report (failures
+/// crossed), the learning states shaded (from the first report: the campaign is the same), and
+/// below it the knowledge base's growth of each. @throw std::runtime_error as write_plots;
+/// std::invalid_argument when `reports` is empty.
 std::filesystem::path write_comparison_plot(const std::filesystem::path& dir,
                                             const std::vector<CampaignReport>& reports);
 

@@ -4,7 +4,10 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <map>
+#include <optional>
 #include <ostream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -16,15 +19,15 @@ namespace rac::cell {
 struct StepTrace {
   int step = 0;
   double time_s = 0;
-  std::string motion;                  // "X+", ... or "none"
-  std::array<double, 6> before{};      // steady wrench before the move [lb, lb·in]
-  std::array<double, 6> after{};       // steady wrench after the move
+  std::string motion;              // "X+", ... or "none"
+  std::array<double, 6> before{};  // steady wrench before the move [lb, lb·in]
+  std::array<double, 6> after{};   // steady wrench after the move
   double f_before = 0;
   double f_after = 0;
-  std::string decision;                // learn | recall | error | explore | none
+  std::string decision;  // learn | recall | error | explore | none
   std::string reason;
-  std::array<double, 6> pose{};        // pose VAL reports after the move [mm, deg]
-  std::string contact_state;           // simulated cell only
+  std::array<double, 6> pose{};  // pose VAL reports after the move [mm, deg]
+  std::string contact_state;     // simulated cell only
 };
 
 struct InsertionReport {
@@ -40,7 +43,8 @@ struct InsertionReport {
   int total_motions = 0;
   double processing_time_s = 0;  // NNC sensing + train + test
   double insertion_time_s = 0;   // on the clock that ran
-  std::string result = "stopped";  // ok | force_limit | oscillation | timeout | alter_abort | sensor_fault | stopped
+  std::string result =
+      "stopped";  // ok | force_limit | oscillation | timeout | alter_abort | sensor_fault | stopped
   double max_force_lb = 0;
   double mean_force_lb = 0;
   double depth_mm = 0;
@@ -78,11 +82,77 @@ struct CampaignReport {
   std::vector<std::string> faults;  // safety events, in order
 };
 
-/// The report as JSON text (pretty-printed).
+/// What a set of insertions achieved: a random campaign's envelope, or a group of consecutive
+/// insertions run under the same conditions (offset, learning state, parts).
+struct GroupSummary {
+  std::string name;  // "original", or "(-2.50, -2.50, 0.00) ON"
+  int first_index = 0, last_index = 0;
+  int insertions = 0, successes = 0;
+  double success_rate = 0;              // successes / insertions
+  std::map<std::string, int> failures;  // result (force_limit, timeout, ...) -> count
+  double mean_alignment_motions = 0, mean_exploration_motions = 0, mean_total_motions = 0;
+  double mean_force_lb = 0;      // mean over the insertions of their mean contact force
+  double mean_max_force_lb = 0;  // mean over the insertions of their maximum force
+  double max_force_lb = 0;       // the largest force of any insertion
+};
+
+/// A campaign's summary: per envelope when the insertions name one (random campaigns), else
+/// per group of consecutive insertions with the same offset, learning state and parts.
+struct CampaignSummary {
+  std::string grouped_by;  // "envelope" | "group"
+  std::vector<GroupSummary> groups;
+  GroupSummary overall;  // every insertion
+};
+
+[[nodiscard]] CampaignSummary summarise(const CampaignReport& report);
+/// Summarises any set of insertions as one group called `name`.
+[[nodiscard]] GroupSummary summarise_group(const std::string& name,
+                                           const std::vector<const InsertionReport*>& insertions);
+
+/// The report as JSON text (pretty-printed), with its "summary" object.
 std::string to_json(const CampaignReport& report);
 /// The original's table: insertion, offset, learning, new patterns, alignment motions, total
-/// motions, NNC processing time, result, comment.
+/// motions, NNC processing time, result, comment; then the summary per envelope or group.
 void print_table(std::ostream& out, const CampaignReport& report);
+/// The summary table alone (success rate, failure causes, mean motions, forces).
+void print_summary(std::ostream& out, const CampaignSummary& summary);
+
+/// A report file that cannot be read back: the message names the file, the key and the
+/// problem ("a.json: insertions[3].result: missing").
+class ReportError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Reads back what to_json() wrote: the campaign, clock, profile and the insertions (the loop
+/// figures are not read). `source` names the text in errors. @throw ReportError
+[[nodiscard]] CampaignReport parse_report(const std::string& json_text, const std::string& source);
+/// parse_report() on a file's contents. @throw ReportError (also for a missing file)
+[[nodiscard]] CampaignReport load_report(const std::filesystem::path& file);
+
+/// B's figure relative to A's (B / A); empty when A's is 0 (no meaningful ratio).
+[[nodiscard]] std::optional<double> ratio(double b, double a);
+
+/// Two reports of one campaign side by side (typically profile original vs rac).
+struct GroupComparison {
+  GroupSummary a, b;
+};
+struct ReportComparison {
+  std::string campaign;
+  std::size_t insertions = 0;  // compared (the common first ones)
+  std::vector<GroupComparison> groups;
+  GroupComparison overall;
+  std::vector<std::string> notes;  // e.g. "B has 2 more insertions; only the first 16 compared"
+};
+/// Pairs the reports' insertions by position and summarises both per group.
+/// @throw ReportError when they are not of the same campaign (name, or the conditions of a
+///        paired insertion: offset, learning state, parts, envelope), naming both labels.
+[[nodiscard]] ReportComparison compare_reports(const CampaignReport& a, const std::string& a_label,
+                                               const CampaignReport& b, const std::string& b_label);
+/// The per-insertion table, the per-group table and the B/A ratios.
+void print_comparison(std::ostream& out, const CampaignReport& a, const std::string& a_label,
+                      const CampaignReport& b, const std::string& b_label,
+                      const ReportComparison& comparison);
 /// Writes `text` to `file` atomically (temp file, fsync, rename). @throw std::runtime_error
 void write_file_atomically(const std::filesystem::path& file, const std::string& text);
 /// One CSV per insertion with every step (time, motion, wrench before/after, F, decision,
