@@ -1,33 +1,199 @@
 #include "rt/cell/app/console_commands.hpp"
 
+#include <cctype>
 #include <cstdio>
+#include <optional>
+#include <set>
 
 #include "nnc/motion.hpp"
 #include "rt/cell/campaign/campaign_plan.hpp"
-#include "rt/cell/campaign/campaign_runner.hpp"
+#include "rt/cell/campaign/campaign_report.hpp"
 #include "rt/cell/faults/inject_spec.hpp"
+#include "rt/cell/insertion/insertion_procedure.hpp"
+#include "rt/core/rt_capability.hpp"
 
 namespace rac::cell {
+
+void ConsoleSession::record_job(std::string_view topic, std::string_view outcome) {
+  std::lock_guard lock(mutex);
+  last_job = std::string(topic) + " " + std::string(outcome);
+}
+
 namespace {
 
-using console::ArgSpec;
 using console::CommandCall;
+using console::ErrorCode;
 using console::Reply;
 
 Reply ok(std::string text) { return Reply::success(std::move(text)); }
 
 std::string insertion_summary(const InsertionReport& r) {
   char buf[256];
-  std::snprintf(buf, sizeof buf, "insertion %d result=%s motions=%d alignment=%d exploration=%d new_patterns=%d depth_mm=%.2f max_force_lb=%.2f",
-                r.index, r.result.c_str(), r.total_motions, r.alignment_motions, r.exploration_motions,
-                r.new_patterns, r.depth_mm, r.max_force_lb);
+  std::snprintf(buf, sizeof buf,
+                "insertion %d result=%s motions=%d alignment=%d exploration=%d new_patterns=%d "
+                "depth_mm=%.2f max_force_lb=%.2f",
+                r.index, r.result.c_str(), r.total_motions, r.alignment_motions,
+                r.exploration_motions, r.new_patterns, r.depth_mm, r.max_force_lb);
   return buf;
 }
 
-void add_status(console::CommandRegistry& reg, CellController& cell, console::JobRunner& jobs) {
-  reg.add_simple("status", "controller state: clock, safety, knowledge base, link, RT", [&](const CommandCall&) {
-    return ok(cell.status_line() + " job=" + (jobs.running() ? jobs.running_topic() : std::string("none")));
-  });
+// Commands that move the arm are refused in the safe state: the operator resets first, so a
+// stop or e-stop is never left behind by the next command.
+std::optional<Reply> refuse_motion_in_safe_state(CellController& cell) {
+  if (cell.safety().motion_allowed()) return std::nullopt;
+  return Reply::error(ErrorCode::kNotAllowed, "safe state (" + cell.safety().describe_active() +
+                                                  "): no motion until 'reset' clears it");
+}
+
+// ---- campaigns -------------------------------------------------------------------------
+
+// A campaign checked and ready to start: everything that can be wrong with the operator's
+// request is found here, on the console thread, and answered with ERR at once.
+struct ConsoleCampaign {
+  CampaignPlan plan;
+  std::filesystem::path kb;   // the knowledge base the campaign starts from
+  std::filesystem::path dir;  // report.json and traces/ go here
+};
+
+std::filesystem::path find_campaign_file(const std::string& arg,
+                                         const std::filesystem::path& config_dir) {
+  if (std::filesystem::is_regular_file(arg)) return arg;
+  const auto named = config_dir / "campaigns" / (arg + ".toml");
+  if (std::filesystem::is_regular_file(named)) return named;
+  throw CampaignError("campaign " + arg + ": no such file (nor " + named.string() + ")");
+}
+
+void check_parts_exist(const CampaignPlan& plan, const std::filesystem::path& config_dir) {
+  std::set<std::string> parts;
+  for (const auto& i : plan.insertions) parts.insert(i.parts);
+  for (const auto& p : parts) {
+    const auto file = config_dir / "cell" / (p + ".toml");
+    if (!std::filesystem::is_regular_file(file)) {
+      throw CampaignError(plan.name + ": parts " + p + ": no " + file.string());
+    }
+  }
+}
+
+// @throw CampaignError naming the file and the problem.
+ConsoleCampaign prepare_campaign(ConsoleSession& s, const std::string& arg,
+                                 std::optional<std::int64_t> count) {
+  std::filesystem::path config_dir, out_dir;
+  {
+    std::lock_guard lock(s.mutex);
+    config_dir = s.config_dir;
+    out_dir = s.out_dir;
+  }
+  ConsoleCampaign c;
+  c.plan = load_campaign(find_campaign_file(arg, config_dir));
+  if (count && static_cast<std::size_t>(*count) < c.plan.insertions.size()) {
+    c.plan.insertions.resize(static_cast<std::size_t>(*count));
+  }
+  check_parts_exist(c.plan, config_dir);
+  c.kb = config_dir / c.plan.kb;
+  if (!std::filesystem::is_regular_file(c.kb)) {
+    throw CampaignError(c.plan.name + ": kb " + c.plan.kb + ": no " + c.kb.string());
+  }
+  char folder[160];
+  {
+    std::lock_guard lock(s.mutex);
+    std::snprintf(folder, sizeof folder, "campaign-%03d-%s", ++s.campaigns, c.plan.name.c_str());
+  }
+  c.dir = out_dir / folder;
+  return c;
+}
+
+// Why the campaign must hold before its next insertion, or "" to go on. After a force limit or
+// a link fault the operator's usual move is made (peg home, reset), as `rac campaign` does; an
+// operator's stop or e-stop is never cleared here: only the operator's own `reset` leaves it.
+std::string hold_reason(CellController& cell, const std::stop_token& stop) {
+  Safety& safety = cell.safety();
+  if (safety.active(SafetyCause::kOperatorStop) || safety.active(SafetyCause::kEmergencyStop)) {
+    return "operator stop (" + safety.describe_active() + "): the cell holds until 'reset'";
+  }
+  if (stop.stop_requested()) return "the campaign job was stopped";
+  if (safety.motion_allowed()) return "";
+  (void)cell.supervisor("HOME");
+  const auto r = cell.reset();
+  return r.still_active.empty() ? "" : "safe state (" + safety.describe_active() + ") stays";
+}
+
+CampaignReport run_console_campaign(CellController& cell, const CampaignPlan& plan,
+                                    const std::stop_token& stop) {
+  CampaignReport report;
+  report.campaign = plan.name;
+  std::string held;
+  for (std::size_t i = 0; i < plan.insertions.size(); ++i) {
+    const int index = static_cast<int>(i + 1);
+    if (held.empty()) held = hold_reason(cell, stop);
+    InsertionReport r;
+    if (held.empty()) {
+      r = cell.insert(plan.insertions[i], index);
+    } else {
+      r = report_for(plan.insertions[i], index);
+      r.comment = "not run: " + held;
+    }
+    report.insertions.push_back(std::move(r));
+  }
+  cell.fill_figures(report);
+  const auto caps = rt::probe_capabilities();
+  report.rt.preempt_rt = caps.preempt_rt;
+  report.rt.isolated_cpus = caps.isolated_cpus;
+  return report;
+}
+
+// The campaign job: start from the campaign's knowledge base, run, write the report like
+// `rac campaign` does (report.json and one trace CSV per insertion).
+std::string campaign_job(CellController& cell, const ConsoleCampaign& c,
+                         const std::stop_token& stop) {
+  cell.load_knowledge_base(c.kb);
+  const CampaignReport report = run_console_campaign(cell, c.plan, stop);
+  std::filesystem::create_directories(c.dir);
+  const auto json = c.dir / "report.json";
+  write_file_atomically(json, to_json(report));
+  write_traces(c.dir / "traces", report);
+  const auto summary = summarise(report).overall;
+  return c.plan.name + ": " + std::to_string(summary.successes) + "/" +
+         std::to_string(summary.insertions) + " ok, profile " + report.profile + "; report " +
+         json.string();
+}
+
+Reply start_campaign(CellController& cell, console::JobRunner& jobs, ConsoleSession& s,
+                     const CommandCall& call) {
+  if (auto refusal = refuse_motion_in_safe_state(cell)) return *refusal;
+  std::optional<std::int64_t> count;
+  if (call.args.size() > 1) count = console::parse_integer(call.args[1]);
+  ConsoleCampaign c;
+  try {
+    c = prepare_campaign(s, call.args[0], count);
+  } catch (const CampaignError& e) {
+    return Reply::error(ErrorCode::kBadArguments, e.what());
+  }
+  Reply reply = console::start_job(
+      jobs, "campaign", [&cell, c](std::stop_token stop) { return campaign_job(cell, c, stop); });
+  if (!reply.ok) return reply;
+  reply.text += " " + c.plan.name + ": " + std::to_string(c.plan.insertions.size()) +
+                " insertions from " + c.plan.kb + ", profile " + cell.profile().name;
+  if (c.plan.profile != cell.profile().name) {
+    reply.text += " (the campaign names profile " + c.plan.profile + ")";
+  }
+  reply.text += "; report " + (c.dir / "report.json").string();
+  return reply;
+}
+
+// ---- command groups --------------------------------------------------------------------
+
+void add_status(console::CommandRegistry& reg, CellController& cell, console::JobRunner& jobs,
+                ConsoleSession& s) {
+  reg.add_simple("status", "controller state: clock, safety, knowledge base, link, RT",
+                 [&](const CommandCall&) {
+                   return ok(cell.status_line() + " job=" +
+                             (jobs.running() ? jobs.running_topic() : std::string("none")));
+                 });
+  reg.add_simple("result", "the last finished job's outcome (insert, campaign, kb, ...)",
+                 [&](const CommandCall&) {
+                   std::lock_guard lock(s.mutex);
+                   return ok(s.last_job);
+                 });
   reg.add_simple("latency", "histogram summaries of the three loops and the ALTER deadline monitor",
                  [&](const CommandCall&) { return ok(cell.latency_line()); });
   reg.add_simple("faults", "the event log (safety trips, link events)", [&](const CommandCall&) {
@@ -49,40 +215,53 @@ void add_safety(console::CommandRegistry& reg, CellController& cell, console::Jo
     jobs.request_stop();
     return ok("safe state");
   });
-  reg.add_simple("reset", "leave the safe state (only for causes that are gone)", [&](const CommandCall&) {
-    return console::start_job(jobs, "reset", [&](std::stop_token) {
-      const auto r = cell.reset();
-      std::string out = "cleared";
-      for (auto c : r.cleared) out.append(" ").append(to_string(c));
-      out.append("; still active");
-      for (auto c : r.still_active) out.append(" ").append(to_string(c));
-      return out;
-    });
-  });
-  reg.add({"inject", {{"spec", console::non_empty()}}, 1, 1,
+  reg.add_simple("reset", "leave the safe state (only for causes that are gone)",
+                 [&](const CommandCall&) {
+                   return console::start_job(jobs, "reset", [&](std::stop_token) {
+                     const auto r = cell.reset();
+                     std::string out = "cleared";
+                     for (auto c : r.cleared) out.append(" ").append(to_string(c));
+                     out.append("; still active");
+                     for (auto c : r.still_active) out.append(" ").append(to_string(c));
+                     return out;
+                   });
+                 });
+  reg.add({"inject",
+           {{"spec", console::non_empty()}},
+           1,
+           1,
            "plan a fault: KIND@WHERE[:ARG], e.g. alter-stall@cycle=120:35ms",
            [&](const CommandCall& c) {
              try {
                cell.inject(parse_inject_spec(c.args[0]));
                return ok("planned " + c.args[0]);
              } catch (const InjectSpecError& e) {
-               return Reply::error(console::ErrorCode::kBadArguments, e.what());
+               return Reply::error(ErrorCode::kBadArguments, e.what());
              }
            }});
 }
 
 void add_learning(console::CommandRegistry& reg, CellController& cell, console::JobRunner& jobs,
                   ConsoleSession& s) {
-  reg.add({"learn", {{"state", console::one_of({"on", "off", "start", "stop"})}}, 1, 1,
+  reg.add({"learn",
+           {{"state", console::one_of({"on", "off", "start", "stop"})}},
+           1,
+           1,
            "learning state for the next insertion: on, off (PKB only), start (drop the EKB), stop",
            [&](const CommandCall& c) {
              std::string state = c.args[0];
-             for (auto& ch : state) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+             for (auto& ch : state) {
+               ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+             }
              std::lock_guard lock(s.mutex);
              s.learning = state;
              return ok("learning " + state + " from the next insertion");
            }});
-  reg.add({"teach", {{"motion", console::one_of({"X+", "X-", "Y+", "Y-", "Z+", "Z-", "Rx+", "Rx-", "Ry+", "Ry-", "Rz+", "Rz-"})}}, 1, 1,
+  reg.add({"teach",
+           {{"motion", console::one_of({"X+", "X-", "Y+", "Y-", "Z+", "Z-", "Rx+", "Rx-", "Ry+",
+                                        "Ry-", "Rz+", "Rz-"})}},
+           1,
+           1,
            "record the present steady pattern with this motion (a primitive pair)",
            [&](const CommandCall& c) {
              const auto motion = *nnc::parse_motion(c.args[0]);
@@ -91,15 +270,26 @@ void add_learning(console::CommandRegistry& reg, CellController& cell, console::
                return "taught " + std::string(nnc::to_string(motion));
              });
            }});
-  reg.add({"kb load", {{"file", console::non_empty()}}, 1, 1, "load a knowledge base file (PKB or EKB)",
+  reg.add({"kb load",
+           {{"file", console::non_empty()}},
+           1,
+           1,
+           "load a knowledge base file (PKB or EKB)",
            [&](const CommandCall& c) {
              const std::filesystem::path file = c.args[0];
+             if (!std::filesystem::is_regular_file(file)) {
+               return Reply::error(ErrorCode::kBadArguments, "kb load: no file " + file.string());
+             }
              return console::start_job(jobs, "kb", [&cell, file](std::stop_token) {
                cell.load_knowledge_base(file);
                return "loaded " + file.string();
              });
            }});
-  reg.add({"kb save", {{"file", console::non_empty()}}, 1, 1, "save the knowledge base (atomic write)",
+  reg.add({"kb save",
+           {{"file", console::non_empty()}},
+           1,
+           1,
+           "save the knowledge base (atomic write)",
            [&](const CommandCall& c) {
              const std::filesystem::path file = c.args[0];
              return console::start_job(jobs, "kb", [&cell, file](std::stop_token) {
@@ -107,27 +297,43 @@ void add_learning(console::CommandRegistry& reg, CellController& cell, console::
                return "saved " + file.string();
              });
            }});
-  reg.add_simple("kb show", "knowledge base size, PKB and learnt pairs", [&](const CommandCall&) {
-    return ok(cell.status_line());
-  });
+  reg.add_simple("kb show", "knowledge base size, PKB and learnt pairs",
+                 [&](const CommandCall&) { return ok(cell.status_line()); });
 }
 
 void add_motion(console::CommandRegistry& reg, CellController& cell, console::JobRunner& jobs,
                 ConsoleSession& s) {
-  reg.add({"place", {{"dx", console::number_in(-20, 20)}, {"dy", console::number_in(-20, 20)}, {"drz", console::number_in(-45, 45)}},
-           3, 3, "simulation: the next insertion starts at this offset [mm mm deg]",
+  reg.add({"place",
+           {{"dx", console::number_in(-20, 20)},
+            {"dy", console::number_in(-20, 20)},
+            {"drz", console::number_in(-45, 45)}},
+           3,
+           3,
+           "simulation: the next insertion starts at this offset [mm mm deg]",
            [&](const CommandCall& c) {
              std::lock_guard lock(s.mutex);
-             s.offset = {*console::parse_number(c.args[0]), *console::parse_number(c.args[1]), *console::parse_number(c.args[2])};
+             s.offset = {*console::parse_number(c.args[0]), *console::parse_number(c.args[1]),
+                         *console::parse_number(c.args[2])};
              return ok("next insertion at " + c.args[0] + " " + c.args[1] + " " + c.args[2]);
            }});
-  reg.add({"parts", {{"name", console::non_empty()}}, 1, 1, "simulation: parts for the next insertion (config/cell/NAME.toml)",
+  reg.add({"parts",
+           {{"name", console::non_empty()}},
+           1,
+           1,
+           "simulation: parts for the next insertion (config/cell/NAME.toml)",
            [&](const CommandCall& c) {
              std::lock_guard lock(s.mutex);
+             const auto file = s.config_dir / "cell" / (c.args[0] + ".toml");
+             if (c.args[0].find('/') != std::string::npos ||
+                 !std::filesystem::is_regular_file(file)) {
+               return Reply::error(ErrorCode::kBadArguments,
+                                   "parts " + c.args[0] + ": no " + file.string());
+             }
              s.parts = c.args[0];
              return ok("parts " + c.args[0]);
            }});
   reg.add_simple("insert", "run one insertion from the placed offset", [&](const CommandCall&) {
+    if (auto refusal = refuse_motion_in_safe_state(cell)) return *refusal;
     InsertionPlan plan;
     int index = 0;
     {
@@ -135,28 +341,29 @@ void add_motion(console::CommandRegistry& reg, CellController& cell, console::Jo
       plan.parts = s.parts;
       plan.offset = s.offset;
       plan.learning = s.learning;
-      index = ++s.insertions;
+      index = s.insertions + 1;
     }
-    return console::start_job(jobs, "insert", [&cell, plan, index](std::stop_token) {
+    Reply reply = console::start_job(jobs, "insert", [&cell, plan, index](std::stop_token) {
       return insertion_summary(cell.insert(plan, index));
     });
+    if (reply.ok) {
+      std::lock_guard lock(s.mutex);
+      s.insertions = index;  // counted only when it started
+    }
+    return reply;
   });
-  reg.add({"campaign", {{"file", console::non_empty()}}, 1, 1, "run a campaign file on this cell",
-           [&](const CommandCall& c) {
-             std::filesystem::path file = c.args[0];
-             {
-               std::lock_guard lock(s.mutex);
-               if (!std::filesystem::exists(file)) file = s.config_dir / "campaigns" / (c.args[0] + ".toml");
-             }
-             return console::start_job(jobs, "campaign", [&cell, file](std::stop_token stop) {
-               const CampaignPlan plan = load_campaign(file);
-               const CampaignReport r = run_plan(cell, plan, true, [&stop] { return stop.stop_requested(); });
-               int ok_count = 0;
-               for (const auto& i : r.insertions) ok_count += i.result == "ok";
-               return plan.name + ": " + std::to_string(ok_count) + "/" + std::to_string(r.insertions.size()) + " ok";
-             });
-           }});
-  reg.add({"bias", {}, 0, 0, "tare the sensor in free space (next insertion re-biases too)",
+  reg.add({"campaign",
+           {{"file", console::non_empty()}, {"insertions", console::integer_in(1, 100000)}},
+           1,
+           2,
+           "run a campaign (config/campaigns/NAME.toml or a path) from its knowledge base, only "
+           "the first N insertions when given (report JSON under the daemon's --out)",
+           [&](const CommandCall& c) { return start_campaign(cell, jobs, s, c); }});
+  reg.add({"bias",
+           {},
+           0,
+           0,
+           "tare the sensor in free space (next insertion re-biases too)",
            [&](const CommandCall&) {
              return console::start_job(jobs, "bias", [&cell](std::stop_token) {
                return cell.bias_now() ? std::string("biased") : std::string("bias failed");
@@ -165,24 +372,34 @@ void add_motion(console::CommandRegistry& reg, CellController& cell, console::Jo
 }
 
 void add_params(console::CommandRegistry& reg, CellController& cell, ConsoleSession& s) {
-  reg.add({"get", {{"param", console::one_of({"learning", "parts", "offset", "max_steps", "end_depth_mm"})}}, 1, 1,
-           "read a run-time parameter", [&](const CommandCall& c) {
-             std::lock_guard lock(s.mutex);
-             const auto& p = c.args[0];
-             if (p == "learning") return ok("learning " + s.learning);
-             if (p == "parts") return ok("parts " + s.parts);
-             if (p == "offset") {
-               char buf[96];
-               std::snprintf(buf, sizeof buf, "offset %.3f %.3f %.3f", s.offset[0], s.offset[1], s.offset[2]);
-               return ok(buf);
-             }
-             return ok(p + " " + cell.get_param(p));
-           }});
-  reg.add({"set", {{"param", console::one_of({"max_steps", "end_depth_mm"})}, {"value", console::number_in(0.5, 100000)}}, 2, 2,
+  reg.add(
+      {"get",
+       {{"param", console::one_of({"learning", "parts", "offset", "max_steps", "end_depth_mm"})}},
+       1,
+       1,
+       "read a run-time parameter",
+       [&](const CommandCall& c) {
+         std::lock_guard lock(s.mutex);
+         const auto& p = c.args[0];
+         if (p == "learning") return ok("learning " + s.learning);
+         if (p == "parts") return ok("parts " + s.parts);
+         if (p == "offset") {
+           char buf[96];
+           std::snprintf(buf, sizeof buf, "offset %.3f %.3f %.3f", s.offset[0], s.offset[1],
+                         s.offset[2]);
+           return ok(buf);
+         }
+         return ok(p + " " + cell.get_param(p));
+       }});
+  reg.add({"set",
+           {{"param", console::one_of({"max_steps", "end_depth_mm"})},
+            {"value", console::number_in(0.5, 100000)}},
+           2,
+           2,
            "change a parameter that is safe to change at run time (applies to the next insertion)",
            [&](const CommandCall& c) {
              const auto err = cell.set_param(c.args[0], *console::parse_number(c.args[1]));
-             if (!err.empty()) return Reply::error(console::ErrorCode::kBadArguments, err);
+             if (!err.empty()) return Reply::error(ErrorCode::kBadArguments, err);
              return ok(c.args[0] + " " + c.args[1]);
            }});
 }
@@ -191,7 +408,7 @@ void add_params(console::CommandRegistry& reg, CellController& cell, ConsoleSess
 
 void register_console_commands(console::CommandRegistry& registry, CellController& cell,
                                console::JobRunner& jobs, ConsoleSession& session) {
-  add_status(registry, cell, jobs);
+  add_status(registry, cell, jobs, session);
   add_safety(registry, cell, jobs);
   add_learning(registry, cell, jobs, session);
   add_motion(registry, cell, jobs, session);

@@ -1,12 +1,15 @@
 #pragma once
 // The operator's commands on the console (io/console's registry): each one a thin handler
 // over the CellController. Commands that move the arm or touch the NNC (insert, campaign,
-// bias, teach, place, kb load/save, reset) run as console jobs on the control thread, one at
-// a time; status, latency, faults, get, learn, stop, estop and inject answer at once.
+// bias, teach, kb load/save, reset) run as console jobs on the control thread, one at a time;
+// status, result, latency, faults, get, set, learn, place, parts, stop, estop and inject
+// answer at once. Commands that move the arm (insert, campaign) are refused while the cell is
+// in its safe state: the operator's `reset` comes first.
+#include <array>
 #include <filesystem>
-#include <memory>
 #include <mutex>
 #include <string>
+#include <string_view>
 
 #include "io/console/command_registry.hpp"
 #include "io/console/job_runner.hpp"
@@ -14,14 +17,21 @@
 
 namespace rac::cell {
 
-/// Run-time state the console keeps between commands (the next insertion's settings).
+/// Run-time state the console keeps between commands (the next insertion's settings). Must
+/// outlive the JobRunner: jobs read it.
 struct ConsoleSession {
   std::mutex mutex;
   std::string parts = "circular-chamfered";
-  std::array<double, 3> offset{};   // last `place`
-  std::string learning = "ON";      // `learn on|off|start|stop`: applies to the next insertion
-  int insertions = 0;               // insertions run so far
+  std::array<double, 3> offset{};  // last `place`
+  std::string learning = "ON";     // `learn on|off|start|stop`: applies to the next insertion
+  int insertions = 0;              // insertions run so far
+  int campaigns = 0;               // campaigns started so far (names their report folders)
+  std::string last_job = "none";   // the last finished job's outcome, for `result`
   std::filesystem::path config_dir;
+  std::filesystem::path out_dir;  // campaign reports go to out_dir/campaign-NNN-NAME/
+
+  /// The JobRunner's publish hook calls this with every job's end ("done ..." / "failed ...").
+  void record_job(std::string_view topic, std::string_view outcome);
 };
 
 /// Registers every operator command on `registry`.

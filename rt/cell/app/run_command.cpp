@@ -30,7 +30,8 @@ sigset_t block_stop_signals() {
 
 CellLinks hardware_links(const RacConfig& c, std::optional<jr3::MappedArea>& jr3) {
   jr3 = jr3::map_pci_area(jr3::pci_resource_path(c.sensor.pci_device));
-  return CellLinks{&rt::real_clock(), jr3->area, val::SerialLine::open({c.alter.device, c.alter.baud}),
+  return CellLinks{&rt::real_clock(), jr3->area,
+                   val::SerialLine::open({c.alter.device, c.alter.baud}),
                    val::SerialLine::open({c.supervisor.device, c.supervisor.baud}), false};
 }
 
@@ -38,10 +39,13 @@ CellLinks hardware_links(const RacConfig& c, std::optional<jr3::MappedArea>& jr3
 
 void RunCommand::add_to(CLI::App& app) {
   sub_ = app.add_subcommand("run", "the controller daemon with its operator console");
-  sub_->add_option("--config-dir", config_dir_, "configuration directory (default ./config, then the source tree's)");
-  sub_->add_option("--clock", clock_, "simulated cell only: real (default) or sim")->check(CLI::IsMember({"sim", "real"}));
+  sub_->add_option("--config-dir", config_dir_,
+                   "configuration directory (default ./config, then the source tree's)");
+  sub_->add_option("--clock", clock_, "simulated cell only: real (default) or sim")
+      ->check(CLI::IsMember({"sim", "real"}));
   sub_->add_option("--socket", socket_, "console socket path (default from rac.toml)");
-  sub_->add_option("--out", out_dir_, "output directory (EKB, logs)");
+  sub_->add_option("--profile", profile_, "learning profile (default: nnc.profile in rac.toml)");
+  sub_->add_option("--out", out_dir_, "output directory (EKB, logs, console campaigns' reports)");
 }
 
 int RunCommand::run() {
@@ -49,17 +53,21 @@ int RunCommand::run() {
   try {
     const auto config_dir = find_config_dir(config_dir_);
     const RacConfig config = load_rac_config(config_dir / "rac.toml");
-    const CellProfile profile = load_profile(profile_path(config_dir, config.nnc.profile));
-    const nnc::KnowledgeBase kb = nnc::load_knowledge_base(config_dir / config.nnc.kb, profile.learning.kb_capacity);
+    const CellProfile profile =
+        load_profile(profile_path(config_dir, profile_.empty() ? config.nnc.profile : profile_));
+    const nnc::KnowledgeBase kb =
+        nnc::load_knowledge_base(config_dir / config.nnc.kb, profile.learning.kb_capacity);
     std::unique_ptr<SimulatedCell> sim;
     std::optional<jr3::MappedArea> jr3;
     std::filesystem::create_directories(out_dir_);
     if (config.sensor.source == "sim") {
       sim = std::make_unique<SimulatedCell>(
-          SimulatedCellOptions{config_dir, "circular-chamfered", 1, clock_, std::filesystem::path(out_dir_) / "cellsim.log"},
+          SimulatedCellOptions{config_dir, "circular-chamfered", 1, clock_,
+                               std::filesystem::path(out_dir_) / "cellsim.log"},
           config);
     }
-    CellController cell(config, profile, kb, sim ? sim->take_links() : hardware_links(config, jr3), out_dir_);
+    CellController cell(config, profile, kb, sim ? sim->take_links() : hardware_links(config, jr3),
+                        out_dir_);
     cell.start();
     if (sim) (void)cell.supervisor("CALIBRATE");
 
@@ -70,20 +78,27 @@ int RunCommand::run() {
       server_config.socket_path = config.console.socket;
     }
     if (config.console.tcp_port != 0) {
-      server_config.tcp = console::TcpListenerConfig{"127.0.0.1", static_cast<std::uint16_t>(config.console.tcp_port), config.console.token};
+      server_config.tcp = console::TcpListenerConfig{
+          "127.0.0.1", static_cast<std::uint16_t>(config.console.tcp_port), config.console.token};
     }
+    // The session outlives the job runner (jobs read it) and the server outlives both (jobs
+    // publish their end through it).
     std::unique_ptr<console::ConsoleServer> server;
-    console::JobRunner jobs([&server](std::string_view topic, std::string_view text) {
-      if (server) server->publish_event(topic, text);
-    });
     ConsoleSession session;
     session.config_dir = config_dir;
+    session.out_dir = out_dir_;
+    console::JobRunner jobs([&server, &session](std::string_view topic, std::string_view text) {
+      session.record_job(topic, text);
+      if (server) server->publish_event(topic, text);
+    });
     console::CommandRegistry registry;
     register_console_commands(registry, cell, jobs, session);
     server = std::make_unique<console::ConsoleServer>(server_config, std::move(registry));
-    cell.set_event_sink([&server](const std::string& line) { server->publish_event("fault", line); });
+    cell.set_event_sink(
+        [&server](const std::string& line) { server->publish_event("fault", line); });
     server->start();
-    std::cout << "rac: console on " << server->socket_path().string() << "; " << cell.status_line() << std::endl;
+    std::cout << "rac: console on " << server->socket_path().string() << "; " << cell.status_line()
+              << std::endl;
     int sig = 0;
     sigwait(&stop_signals, &sig);
     std::cout << "rac: signal " << sig << ", stopping" << std::endl;

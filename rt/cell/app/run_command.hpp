@@ -1,8 +1,9 @@
 #pragma once
-// `rac run [--config-dir DIR] [--clock real|sim] [--socket PATH]`: the daemon. It builds the
-// cell from config/rac.toml — the simulated cell when sensor.source = "sim", the JR3 card and
-// the serial lines otherwise — starts the loops and serves the operator console until SIGINT
-// or SIGTERM.
+// `rac run [--config-dir DIR] [--clock real|sim] [--socket PATH] [--profile NAME] [--out DIR]`:
+// the daemon. It builds the cell from config/rac.toml — the simulated cell when
+// sensor.source = "sim", the JR3 card and the serial lines otherwise — starts the loops and
+// serves the operator console until SIGINT or SIGTERM. Campaigns run from the console write
+// their reports under --out.
 #include <CLI/CLI.hpp>
 #include <string>
 
@@ -19,6 +20,7 @@ class RunCommand {
   std::string config_dir_;
   std::string clock_ = "real";
   std::string socket_;
+  std::string profile_;
   std::string out_dir_ = "rac-out/daemon";
 };
 
