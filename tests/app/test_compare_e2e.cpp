@@ -73,7 +73,7 @@ TEST_F(CompareEndToEnd, PrintsBothProfilesPerInsertionAndPerGroupWithTheirRatios
   EXPECT_NE(out.find("A: profile original (" + a), std::string::npos) << out;
   EXPECT_NE(out.find("B: profile rac (" + b), std::string::npos) << out;
   // Per insertion: A timed out where B succeeded.
-  EXPECT_NE(out.find("timeout        30    0    80  12.00 | ok              5    2    35   5.00"),
+  EXPECT_NE(out.find("timeout         30    0    80  12.00 | ok               5    2    35   5.00"),
             std::string::npos)
       << out;
   // Per group: (-2.5, -2.5) ON is insertions 1-2: A 1/2 ok, alignment (10+30)/2 = 20,

@@ -271,7 +271,7 @@ TEST(CampaignComparison, SummarisesBothReportsPerGroupAndTheirRatios) {
   EXPECT_NE(out.str().find("A: profile original (a.json"), std::string::npos) << out.str();
   EXPECT_NE(out.str().find("(-2.50, -2.50, 0.00) OFF"), std::string::npos) << out.str();
   EXPECT_NE(
-      out.str().find("timeout        40    0   200  14.00 | ok             10    0    60  14.00"),
+      out.str().find("timeout         40    0   200  14.00 | ok              10    0    60  14.00"),
       std::string::npos)
       << out.str();
 }

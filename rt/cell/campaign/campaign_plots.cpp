@@ -177,7 +177,8 @@ std::filesystem::path write_comparison_plot(const std::filesystem::path& dir,
   g << "set terminal pngcairo size 1000,800 noenhanced\nset output '" << png.string() << "'\n"
     << "set multiplot layout 2,1 title 'campaign " << reports[0].campaign
     << ": profiles side by side (shaded: learning OFF/STOP grey, START blue)'\n"
-    << "set grid\nset xlabel 'insertion'\nset key top left opaque box\nset yrange [0:*]\n";
+    << "set grid\nset xlabel 'insertion'\nset key top left opaque box\nset yrange [0:*]\n"
+    << "set offsets 0, 0, graph 0.3, 0\n";
   set_insertion_axis(g, reports[0]);
   mark_learning_states(g, reports[0]);
   g << "set ylabel 'alignment motions'\nplot ";

@@ -411,7 +411,7 @@ std::string ratio_text(std::optional<double> r) {
 
 std::string result_cell(const InsertionReport& i) {
   char buf[96];
-  std::snprintf(buf, sizeof buf, "%-11s %5d %4d %5d %6.2f", i.result.c_str(), i.alignment_motions,
+  std::snprintf(buf, sizeof buf, "%-12s %5d %4d %5d %6.2f", i.result.c_str(), i.alignment_motions,
                 i.exploration_motions, i.total_motions, i.max_force_lb);
   return buf;
 }
@@ -440,7 +440,7 @@ void print_insertion_rows(std::ostream& out, const CampaignReport& a, const Camp
                           std::size_t n) {
   char line[512];
   std::snprintf(line, sizeof line,
-                "%3s  %-22s %-8s | %-11s %5s %4s %5s %6s | %-11s %5s %4s %5s %6s\n", "#", "offset",
+                "%3s  %-22s %-8s | %-12s %5s %4s %5s %6s | %-12s %5s %4s %5s %6s\n", "#", "offset",
                 "learning", "A result", "align", "expl", "total", "Fmax", "B result", "align",
                 "expl", "total", "Fmax");
   out << line;
@@ -467,7 +467,7 @@ void print_group_rows(std::ostream& out, const ReportComparison& c) {
     out << line;
   };
   for (const auto& g : c.groups) row(g);
-  row(c.overall);
+  if (c.groups.size() > 1) row(c.overall);
 }
 
 }  // namespace
