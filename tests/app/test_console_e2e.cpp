@@ -430,6 +430,7 @@ TEST_F(ConsoleEndToEnd, ServesTwoClientsAtOnceAndQuitClosesOnlyOne) {
   const std::string during = ask(b, "status");
   EXPECT_EQ(field(during, "job"), "insert") << during;
   EXPECT_EQ(ask(b, "insert"), "ERR busy insert is running");
+  EXPECT_EQ(ask(b, "campaign circular-chamfered 1"), "ERR busy insert is running");
   EXPECT_EQ(ask(b, "kb save " + (dir_ / "x.csv").string()), "ERR busy insert is running");
   EXPECT_EQ(ask(b, "get offset"), "OK offset -0.800 -0.400 0.000");  // the session is shared
   EXPECT_EQ(ask(b, "quit"), "OK bye");

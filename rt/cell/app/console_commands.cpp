@@ -160,6 +160,10 @@ std::string campaign_job(CellController& cell, const ConsoleCampaign& c,
 Reply start_campaign(CellController& cell, console::JobRunner& jobs, ConsoleSession& s,
                      const CommandCall& call) {
   if (auto refusal = refuse_motion_in_safe_state(cell)) return *refusal;
+  // Checked before the campaign is numbered, so a refused one leaves no gap in the folders.
+  if (const std::string other = jobs.running_topic(); !other.empty()) {
+    return Reply::error(ErrorCode::kBusy, other + " is running");
+  }
   std::optional<std::int64_t> count;
   if (call.args.size() > 1) count = console::parse_integer(call.args[1]);
   ConsoleCampaign c;
