@@ -46,9 +46,17 @@ SimClock SimClock::open(const std::string& name) {
 
 Nanos SimClock::now() const noexcept { return shared()->now.load(std::memory_order_acquire); }
 
+namespace {
+// A slot due now whose rank has not been released yet.
+bool held_back(const sim_clock_detail::Slot& slot, Nanos wake, Nanos now, std::int32_t released) {
+  return wake != kRunning && wake <= now && slot.rank.load(std::memory_order_acquire) > released;
+}
+}  // namespace
+
 bool SimClock::sleep_until(Nanos deadline) noexcept {
   Shared* s = shared();
   sim_clock_detail::Slot* slot = (tl_shared == s && tl_slot >= 0) ? &s->slots[tl_slot] : nullptr;
+  const std::int32_t rank = slot != nullptr ? slot->rank.load(std::memory_order_relaxed) : 0;
   if (slot != nullptr) {
     slot->wake_at.store(deadline, std::memory_order_release);
     s->waiters.fetch_add(1, std::memory_order_acq_rel);
@@ -61,7 +69,10 @@ bool SimClock::sleep_until(Nanos deadline) noexcept {
       alive = false;
       break;
     }
-    if (s->now.load(std::memory_order_acquire) >= deadline) break;
+    if (s->now.load(std::memory_order_acquire) >= deadline &&
+        rank <= s->released_rank.load(std::memory_order_acquire)) {
+      break;
+    }
     futex_wait(s->tick, tick, kRecheck);
   }
   if (slot != nullptr) slot->wake_at.store(kRunning, std::memory_order_release);
@@ -87,7 +98,7 @@ SimClock::Registration::~Registration() {
   }
 }
 
-SimClock::Registration SimClock::register_thread() {
+SimClock::Registration SimClock::register_thread(int rank) {
   Shared* s = shared();
   if (tl_shared != nullptr) throw std::runtime_error("thread already registered on a SimClock");
   for (int i = 0; i < kMaxParticipants; ++i) {
@@ -97,6 +108,7 @@ SimClock::Registration SimClock::register_thread() {
     // would mark that sleeper as running and stall the master for good.
     if (slot.in_use.compare_exchange_strong(expected, 1, std::memory_order_acq_rel)) {
       slot.pid.store(static_cast<std::int32_t>(::getpid()), std::memory_order_relaxed);
+      slot.rank.store(rank, std::memory_order_relaxed);
       slot.wake_at.store(kRunning, std::memory_order_release);
       tl_shared = s;
       tl_slot = i;
@@ -106,16 +118,20 @@ SimClock::Registration SimClock::register_thread() {
   throw std::runtime_error("SimClock " + name() + ": all participant slots are taken");
 }
 
+bool SimClock::registered_here() const noexcept { return tl_shared == shared() && tl_slot >= 0; }
+
 bool SimClock::wait_until_quiescent(Nanos real_timeout) noexcept {
   Shared* s = shared();
   const Nanos give_up = real_clock().now() + real_timeout;
   for (;;) {
     const std::uint32_t w = s->waiters.load(std::memory_order_acquire);
     const Nanos now = s->now.load(std::memory_order_acquire);
+    const std::int32_t released = s->released_rank.load(std::memory_order_acquire);
     bool all_waiting = true;
     for (auto& slot : s->slots) {
       if (slot.in_use.load(std::memory_order_acquire) == 0) continue;
-      if (slot.wake_at.load(std::memory_order_acquire) <= now) {
+      const Nanos wake = slot.wake_at.load(std::memory_order_acquire);
+      if (wake <= now && !held_back(slot, wake, now, released)) {
         all_waiting = false;  // running (kRunning < 0) or woken and not yet back asleep
         break;
       }
@@ -129,9 +145,29 @@ bool SimClock::wait_until_quiescent(Nanos real_timeout) noexcept {
 
 void SimClock::advance_to(Nanos t) noexcept {
   Shared* s = shared();
+  s->released_rank.store(0, std::memory_order_release);
   if (t > s->now.load(std::memory_order_relaxed)) s->now.store(t, std::memory_order_release);
   s->tick.fetch_add(1, std::memory_order_acq_rel);
   futex_wake_all(s->tick);
+}
+
+bool SimClock::release_next_rank() noexcept {
+  Shared* s = shared();
+  const Nanos now = s->now.load(std::memory_order_acquire);
+  const std::int32_t released = s->released_rank.load(std::memory_order_acquire);
+  std::optional<std::int32_t> next;
+  for (auto& slot : s->slots) {
+    if (slot.in_use.load(std::memory_order_acquire) == 0) continue;
+    const Nanos wake = slot.wake_at.load(std::memory_order_acquire);
+    if (!held_back(slot, wake, now, released)) continue;
+    const std::int32_t r = slot.rank.load(std::memory_order_acquire);
+    if (!next || r < *next) next = r;
+  }
+  if (!next) return false;
+  s->released_rank.store(*next, std::memory_order_release);
+  s->tick.fetch_add(1, std::memory_order_acq_rel);
+  futex_wake_all(s->tick);
+  return true;
 }
 
 std::optional<Nanos> SimClock::earliest_wake() const noexcept {

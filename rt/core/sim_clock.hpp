@@ -9,6 +9,11 @@
 // machine is. Threads that merely read the time, or that block on I/O instead (the ALTER
 // thread blocks on the serial line, whose other end the master drives), need no slot.
 //
+// Participants due at the same instant run in the order of their rank (lower first; a rank
+// runs once every lower one sleeps again): a consumer (the NNC worker, rank 1) then always
+// sees what a producer (the sampler, rank 0) published at that instant, instead of winning or
+// losing a race that depends on the machine's load.
+//
 // All waits use FUTEX_WAIT on shared (not private) words so they work across processes.
 #include <atomic>
 #include <cstdint>
@@ -28,15 +33,17 @@ constexpr Nanos kRunning = -1;  // a slot whose thread is running (not waiting)
 struct Slot {
   std::atomic<std::uint32_t> in_use;
   std::atomic<std::int32_t> pid;
+  std::atomic<std::int32_t> rank;
   std::atomic<Nanos> wake_at;
 };
 
 struct Shared {
   std::uint32_t magic;
   std::atomic<Nanos> now;
-  std::atomic<std::uint32_t> tick;       // futex: bumped on every advance and on shutdown
-  std::atomic<std::uint32_t> waiters;    // futex: bumped when a participant starts waiting
+  std::atomic<std::uint32_t> tick;     // futex: bumped on every advance and on shutdown
+  std::atomic<std::uint32_t> waiters;  // futex: bumped when a participant starts waiting
   std::atomic<std::uint32_t> shutdown;
+  std::atomic<std::int32_t> released_rank;  // participants up to this rank may run at `now`
   Slot slots[kMaxParticipants];
 };
 }  // namespace sim_clock_detail
@@ -75,16 +82,23 @@ class SimClock final : public Clock {
     sim_clock_detail::Shared* shared_;
     int slot_;
   };
+  /// @param rank order among participants due at the same instant (lower runs first)
   /// @throw std::runtime_error when all slots are taken or the thread is already registered.
-  [[nodiscard]] Registration register_thread();
+  [[nodiscard]] Registration register_thread(int rank = 0);
+  /// Whether the calling thread holds a participant slot on this clock.
+  [[nodiscard]] bool registered_here() const noexcept;
 
   // ---- master side (one thread of the simulator) ----
 
   /// Waits (in real time, up to `real_timeout`) until every registered participant sleeps
   /// until a time after now(). @return false on timeout (a participant is stuck or dead).
   bool wait_until_quiescent(Nanos real_timeout) noexcept;
-  /// Sets now() to `t` (t >= now) and wakes every waiter. Call after wait_until_quiescent().
+  /// Sets now() to `t` (t >= now) and wakes every waiter of the lowest rank. Call after
+  /// wait_until_quiescent().
   void advance_to(Nanos t) noexcept;
+  /// Lets the next rank of participants due now run, if one is held back. Call after
+  /// wait_until_quiescent(). @return false when none is held (the instant is done).
+  bool release_next_rank() noexcept;
   /// Earliest wake-up time among waiting participants, if any.
   [[nodiscard]] std::optional<Nanos> earliest_wake() const noexcept;
   /// Number of registered participants.
