@@ -36,6 +36,7 @@ void read_guards(TomlReader r, LearningGuards& g) {
   r.boolean("lateral_after_lift", g.lateral_after_lift);
   r.boolean("twist_after_lift", g.twist_after_lift);
   r.boolean("reject_reversal", g.reject_reversal);
+  r.boolean("act_with_the_cue", g.act_with_the_cue);
   r.reject_unknown_keys();
 }
 

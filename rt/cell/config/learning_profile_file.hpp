@@ -11,6 +11,7 @@
 //   [guards]     free_space_rule reject_contact_loss reject_lift min_f_before_lb
 //                consistent_direction prune_duplicates_distance reflex_when_unsure
 //                lateral_before_lift lateral_after_lift twist_after_lift reject_reversal
+//                act_with_the_cue
 //   [exploration] enabled pitch_mm step_mm max_radius_mm contact_force_lb
 #include <filesystem>
 #include <string>
@@ -32,6 +33,8 @@ struct LearningGuards {
       0;                          // skip a pair this close (L1, scaled) to one with the same motion
   bool twist_after_lift = false;  // likewise Rz toward relieving mz when the contact twists
                                   // the peg (a square peg turned against its hole)
+  bool act_with_the_cue = false;  // a predicted lateral move into the push becomes the move
+                                  // away from it (learnt categories recalled across the axis)
   bool reject_reversal = false;   // no credit for a lateral move undoing the last one on its axis
   bool reflex_when_unsure = false;  // no prediction (no category meets rho_a): relieve the dominant
                                     // component, the rule the PKB itself was formed by

@@ -111,6 +111,15 @@ std::optional<nnc::Motion> choose_motion(ProcedureContext& ctx, Explorer& explor
       return lateral;
     }
   }
+  if (prediction.motion && guards.act_with_the_cue &&
+      !moves_with_the_cue(*prediction.motion, before.wrench)) {
+    // A learnt lateral category recalled on the wrong side of the hole's axis: moving into
+    // the push is never a relief. Move away from the larger push instead.
+    if (auto relief = lateral_relief(before.wrench)) {
+      source = "away";
+      return relief;
+    }
+  }
   if (prediction.motion) return prediction.motion;
   if (!free_space && guards.reflex_when_unsure) {
     source = "reflex";
