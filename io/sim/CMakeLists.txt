@@ -10,6 +10,7 @@ add_library(rac_sim STATIC
   sensor_physics.cpp
   cell_config.cpp
   simulated_cell.cpp
+  dsp_fault_injector.cpp
 )
 target_include_directories(rac_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(rac_sim PRIVATE RAC_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")

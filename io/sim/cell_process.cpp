@@ -17,6 +17,7 @@
 #include "io/val/serial_line.hpp"
 #include "io/val/sim/fault_plan.hpp"
 #include "io/val/sim/val_simulator.hpp"
+#include "rt/core/realtime_thread.hpp"
 #include "rt/core/shared_memory.hpp"
 #include "rt/core/sim_clock.hpp"
 
@@ -45,6 +46,12 @@ jr3::Wrench to_raw(const Wrench6& w) {
   return r;
 }
 
+// One 8 kHz sample: the SENSOR faults due now, then the DSP on the physics' raw reading.
+void step_dsp(SimulatedCell& cell, jr3::DspEmulator& dsp) noexcept {
+  cell.dsp_faults().before_sample(dsp);
+  dsp.step(to_raw(cell.sample()));
+}
+
 void report_cycle(val::CycleResult r, const val::ValSimulator& val) {
   const char* what = nullptr;
   if (r == val::CycleResult::kAborted) what = "aborted";
@@ -55,16 +62,25 @@ void report_cycle(val::CycleResult r, const val::ValSimulator& val) {
   }
 }
 
+// In real time the simulator stands in for hardware with hard timing of its own (VAL's 28 ms
+// cycle, the DSP's 8 kHz): both threads ask for SCHED_FIFO, below the controller's loops
+// (sampler 80, ALTER 90), so a loaded machine does not make VAL late or the JR3 stale. Without
+// the privilege they run as they can (reported once on stderr).
+constexpr int kValPriority = 70;
+constexpr int kSensorPriority = 60;
+
 // Real time: VAL on this thread, the DSP on a sensor thread at 8 samples per millisecond.
 void run_real(val::ValSimulator& val, SimulatedCell& cell, jr3::DspEmulator& dsp) {
+  (void)rt::configure_current_thread({"cellsim-val", -1, kValPriority});
   std::atomic<bool> running{true};
   std::thread sensor([&] {
+    (void)rt::configure_current_thread({"cellsim-jr3", -1, kSensorPriority});
     rt::Clock& clock = rt::real_clock();
     rt::Nanos next = clock.now();
     while (running.load(std::memory_order_relaxed)) {
       next += 8 * kSamplePeriod;
       if (!clock.sleep_until(next)) break;
-      for (int i = 0; i < 8; ++i) dsp.step(to_raw(cell.sample()));
+      for (int i = 0; i < 8; ++i) step_dsp(cell, dsp);
     }
   });
   int polls = 0;
@@ -99,13 +115,53 @@ std::uint64_t samples_in_batch(const rt::SimClock& clock, rt::Nanos now, std::ui
   return n;
 }
 
+// Waits until every lock-step participant sleeps until a later time, rank by rank, serving the
+// supervisor line meanwhile: a participant's exchange (PARTS, PLACE, EXECUTE ALTER, FAULT ...) takes
+// no simulated time, so a campaign comes out the same however long it takes in real time.
+// @return false when the parent is gone (its participants will never sleep again).
+bool wait_for_participants(rt::SimClock& clock, val::ValSimulator& val) {
+  if (clock.participants() == 0) return true;
+  const rt::Nanos give_up = rt::real_clock().now() + 5 * rt::kNanosPerSecond;
+  rt::Nanos next_parent_check = rt::real_clock().now() + 100 * rt::kNanosPerMilli;
+  do {  // one rank at a time (rt/core/sim_clock.hpp): producers before consumers
+    while (!clock.wait_until_quiescent(rt::kNanosPerMilli)) {
+      val.service(0);
+      const rt::Nanos now = rt::real_clock().now();
+      if (now > next_parent_check) {
+        if (parent_gone()) return false;
+        next_parent_check = now + 100 * rt::kNanosPerMilli;
+      }
+      if (now > give_up) {
+        std::cerr << "cellsim: a simulated-clock participant is not waiting (5 s); going on"
+                  << std::endl;
+        return true;
+      }
+    }
+  } while (clock.release_next_rank());
+  return true;
+}
+
 // Lock-step: one thread masters the simulated clock, in batches of samples.
 void run_lockstep(val::ValSimulator& val, SimulatedCell& cell, jr3::DspEmulator& dsp,
-                  rt::SimClock& clock, rt::Nanos period) {
+                  rt::SimClock& clock, rt::Nanos period, bool hold_until_joined) {
   rt::Nanos next_cycle = 0;
   std::uint64_t tick = 0;
   rt::Nanos real_next = rt::real_clock().now();
+  bool held = hold_until_joined;
   while (!should_stop(val)) {
+    if (held) {
+      // Nothing runs on simulated time yet: serve the supervisor line in real time.
+      if (clock.participants() == 0) {
+        val.service(rt::kNanosPerMilli);
+        if (parent_gone()) break;
+        continue;
+      }
+      held = false;
+    }
+    // Every participant is asleep before anything happens at this instant: a thread woken at
+    // the cycle time must post its command before VAL's request is answered, whatever the
+    // machine's load (otherwise the increment slips a cycle on some runs and not on others).
+    if (!wait_for_participants(clock, val)) break;
     const rt::Nanos now = clock.now();
     if (val.alter_active()) {
       if (now >= next_cycle) {
@@ -128,15 +184,11 @@ void run_lockstep(val::ValSimulator& val, SimulatedCell& cell, jr3::DspEmulator&
       }
     } else {
       real_next = rt::real_clock().now();
-      if (!clock.wait_until_quiescent(rt::kNanosPerSecond)) {
-        std::cerr << "cellsim: a simulated-clock participant is not waiting (1 s); going on"
-                  << std::endl;
-      }
       batch = samples_in_batch(
           clock, now, tick,
           val.alter_active() ? std::optional<rt::Nanos>(next_cycle) : std::nullopt);
     }
-    for (std::uint64_t i = 0; i < batch; ++i) dsp.step(to_raw(cell.sample()));
+    for (std::uint64_t i = 0; i < batch; ++i) step_dsp(cell, dsp);
     tick += batch;
     clock.advance_to(now + static_cast<rt::Nanos>(batch) * kSamplePeriod);
   }
@@ -194,7 +246,7 @@ int run_cell(const RunOptions& o) {
             << "ready" << std::endl;
 
   if (lockstep) {
-    run_lockstep(val, cell, dsp, *sim_clock, vc.alter.period);
+    run_lockstep(val, cell, dsp, *sim_clock, vc.alter.period, o.hold_until_joined);
   } else {
     run_real(val, cell, dsp);
   }

@@ -21,8 +21,14 @@
 //    time stands still). The physics, the DSP and the controller see the same time. With no
 //    participant registered, simulated time follows real time (nobody is waiting on it).
 //
+// Run-time sensor faults: the supervisor line's SENSOR command (FREEZE, SATURATE, DRIFT, CLEAR;
+// io/sim/dsp_fault_injector.hpp) acts on this process's DSP, timed in its 8 kHz samples, so a
+// freeze of 200 ms is 200 ms of simulated time in lock-step. VAL's own faults stay FAULT
+// (io/val/sim/fault_plan.hpp).
+//
 // Threads: the main thread runs VAL (and the physics of each move); the sensor thread (real
-// mode) owns the sensor physics and the DSP, fed through a lock-free channel.
+// mode) owns the sensor physics and the DSP, fed through lock-free channels (move events and
+// SENSOR faults). In lock-step the main thread does both.
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -42,6 +48,7 @@ struct RunOptions {
   double period_ms = 28.0;
   std::vector<std::string> faults;  ///< VAL fault specs (io/val/sim/fault_plan.hpp)
   bool calibrated = false;          ///< start calibrated (no CALIBRATE needed)
+  bool hold_until_joined = false;   ///< sim clock: time stays at 0 until a participant joins
   double place[3] = {0.0, 0.0, 0.0};
 };
 

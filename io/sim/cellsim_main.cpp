@@ -1,7 +1,7 @@
 // cellsim: the simulated assembly cell.
 //   cellsim run   [--config-dir D] [--parts NAME] [--seed N] [--clock real|sim] [--clock-shm S]
 //                 [--jr3-shm S] [--baud B] [--supervisor-baud B] [--period-ms P]
-//                 [--place dx,dy,drz] [--fault SPEC]... [--calibrated]
+//                 [--place dx,dy,drz] [--fault SPEC]... [--calibrated] [--hold-until-joined]
 //   cellsim probe --parts NAME --pose x,y,z,rx,ry,rz [--via POSE]... [--config-dir D] [--friction
 //   MU]
 //                 [--linear-stiffness K] [--angular-stiffness K]
@@ -87,6 +87,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 4000000));
   run_cmd->add_option("--supervisor-baud", run.supervisor_baud, "supervisor line baud rate")
       ->check(CLI::Range(1200, 4000000));
+  run_cmd->add_flag("--hold-until-joined", run.hold_until_joined,
+                    "sim clock: hold time at 0 until the first participant registers (a campaign "
+                    "then starts at the same simulated instant however long its set-up takes)");
   run_cmd->add_option("--period-ms", run.period_ms, "ALTER period [ms]")
       ->check(CLI::Range(1.0, 1000.0));
   run_cmd->add_option("--place", place, "initial offset dx,dy,drz [mm, mm, deg]");

@@ -155,6 +155,8 @@ std::optional<std::vector<std::string>> SimulatedCell::command(std::string_view 
     home();
     return std::vector<std::string>{"Home"};
   }
+  // Sensor faults act on the DSP, not on the scenario: allowed while ALTER runs.
+  if (verb == "SENSOR") return dsp_faults_.command(args);
   if (verb == "TRUTH") {
     const auto& r = model_->result();
     char buf[256];

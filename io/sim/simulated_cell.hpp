@@ -21,10 +21,14 @@
 //                         height, in free space; idle only
 //   HOME                  back to the start height above the current placement; idle only
 //   TRUTH                 (simulation only) the true tip pose and the contact state
+//   SENSOR <fault>        (simulation only) a run-time fault of the JR3 DSP: FREEZE [ms],
+//                         SATURATE <axis> [ms], DRIFT <lb> [axis], CLEAR
+//                         (dsp_fault_injector.hpp); allowed during ALTER
 //
 // Thread rules: ArmModel methods and the command hook run on the ValSimulator's thread.
-// Sensor events go to the sensor thread through a lock-free SPSC channel; sample() must be
-// called only from that one thread (it owns the SensorPhysics). apply() allocates nothing;
+// Sensor events and SENSOR faults go to the sensor thread through lock-free SPSC channels;
+// sample() and dsp_faults().before_sample() must be called only from that one thread (it owns
+// the SensorPhysics and the DSP). apply() allocates nothing;
 // PARTS allocates (a new contact model) and is refused during ALTER.
 #include <cstdint>
 #include <filesystem>
@@ -37,6 +41,7 @@
 
 #include "io/sim/cell_config.hpp"
 #include "io/sim/contact_model.hpp"
+#include "io/sim/dsp_fault_injector.hpp"
 #include "io/sim/parts.hpp"
 #include "io/sim/puma_motion.hpp"
 #include "io/sim/sensor_physics.hpp"
@@ -65,7 +70,7 @@ class SimulatedCell final : public val::ArmModel {
   void apply(const val::Increment& values, val::AlterMode mode) override;
   [[nodiscard]] val::Pose pose() const override { return belief_.pose(); }
 
-  /// The supervisor hook: PARTS, PLACE, HOME, TRUTH (see the file comment); nullopt for
+  /// The supervisor hook: PARTS, PLACE, HOME, TRUTH, SENSOR (see the file comment); nullopt for
   /// other verbs. `alter_active` refuses scenario changes during ALTER.
   std::optional<std::vector<std::string>> command(std::string_view verb, std::string_view args,
                                                   bool alter_active);
@@ -82,6 +87,8 @@ class SimulatedCell final : public val::ArmModel {
   [[nodiscard]] const Pose6& truth() const noexcept { return truth_; }
   [[nodiscard]] const ContactResult& contact() const noexcept { return model_->result(); }
   [[nodiscard]] const PartsConfig& parts() const noexcept { return model_->parts(); }
+  /// The SENSOR command's faults: call before_sample(dsp) before every DSP step (sensor thread).
+  DspFaultInjector& dsp_faults() noexcept { return dsp_faults_; }
   /// Events dropped because the sensor thread fell behind (should stay 0).
   [[nodiscard]] std::uint64_t dropped_events() const noexcept { return dropped_; }
 
@@ -100,6 +107,7 @@ class SimulatedCell final : public val::ArmModel {
   bool powered_ = false;
   std::mt19937_64 placement_rng_;
   rt::SpscChannel<SensorEvent> events_{256};
+  DspFaultInjector dsp_faults_;
   std::uint64_t dropped_ = 0;
 };
 

@@ -2,9 +2,14 @@ rac_add_gtest(rac_test_cell_units
   SOURCES test_safety.cpp test_inject_spec.cpp test_campaign_plan.cpp test_campaign_report.cpp
           test_rac_config.cpp test_learning_guards.cpp test_oscillation_detector.cpp
   LIBS rac_cell LABELS "unit;concurrency")
-# The whole pipeline (rac + cellsim as processes) on the lock-step clock, and faults injected
-# into it end to end.
+# The whole pipeline (rac + cellsim as processes) on the lock-step clock.
 rac_add_gtest(rac_test_cell_pipeline
   SOURCES test_campaign_e2e.cpp
-  LIBS nlohmann_json::nlohmann_json LABELS "integration;fault;pipeline" TIMEOUT 600)
+  LIBS nlohmann_json::nlohmann_json LABELS "integration;pipeline" TIMEOUT 600)
 add_dependencies(rac_test_cell_pipeline rac cellsim)
+# One test per fault kind, injected end to end into a short campaign (`fault`: scripts/test
+# runs them one at a time; alter-stall runs on the real clock).
+rac_add_gtest(rac_test_cell_faults
+  SOURCES test_campaign_faults.cpp
+  LIBS rac_nnc nlohmann_json::nlohmann_json LABELS "integration;fault" TIMEOUT 300)
+add_dependencies(rac_test_cell_faults rac cellsim)

@@ -71,45 +71,4 @@ TEST(CampaignEndToEnd, AMissingCampaignIsAClearError) {
   EXPECT_NE(r.output.find("no-such-campaign"), std::string::npos) << r.output;
 }
 
-TEST(CampaignFaults, NncStallIsInjectedAndTheInsertionGoesOn) {
-  rac::test::TempDir d;
-  const RacRun r = run_rac("campaign circular-chamfered --insertions 1 --profile rac --inject nnc-stall@insertion=1,step=2:100ms --out " +
-                    d.path().string());
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  const auto j = report(d);
-  bool seen = false;
-  for (const auto& f : j["faults"]) seen = seen || f.get<std::string>().find("inject nnc-stall") != std::string::npos;
-  EXPECT_TRUE(seen);
-  EXPECT_NE(j["insertions"][0]["result"], "alter_abort");
-}
-
-TEST(CampaignFaults, ACorruptFrameCostsOneMessageAndTheLinkSurvives) {
-  rac::test::TempDir d;
-  const RacRun r = run_rac("campaign circular-chamfered --insertions 1 --profile rac --inject frame-corrupt@cycle=60 --out " +
-                    d.path().string());
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  const auto j = report(d);
-  EXPECT_EQ(j["alter"]["aborts"].get<int>(), 0);
-  EXPECT_NE(j["insertions"][0]["result"], "alter_abort");
-  bool planned = false;
-  for (const auto& f : j["faults"]) planned = planned || f.get<std::string>().find("VAL fault badcheck") != std::string::npos;
-  EXPECT_TRUE(planned);
-}
-
-TEST(CampaignFaults, ALineBreakStopsTheInsertionSafelyAndKeepsTheKnowledgeBase) {
-  rac::test::TempDir d;
-  const auto kb = rac::test::source_dir() / "config" / "kb" / "pkb_chamfered.csv";
-  std::ifstream before_in(kb);
-  const std::string before((std::istreambuf_iterator<char>(before_in)), {});
-  const RacRun r = run_rac("campaign circular-chamfered --insertions 2 --profile rac --inject line-break@insertion=1,step=5 --out " +
-                    d.path().string());
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  const auto j = report(d);
-  EXPECT_EQ(j["insertions"][0]["result"], "alter_abort");
-  // The line is gone: the second insertion must not move at all.
-  EXPECT_NE(j["insertions"][1]["result"], "ok");
-  EXPECT_EQ(j["insertions"][1]["total_motions"].get<int>(), 0);
-  std::ifstream after_in(kb);
-  const std::string after((std::istreambuf_iterator<char>(after_in)), {});
-  EXPECT_EQ(before, after);
-}
+// Faults injected into the pipeline: tests/cell/test_campaign_faults.cpp.

@@ -125,6 +125,26 @@ TEST(Sampler, SaturationAndDspErrorsRaiseTheLatchedSensorFaultInTheSameCycle) {
   EXPECT_FALSE(b.cycle(axis(0, 1)).has(flag::kDspError | flag::kSensorFault));
 }
 
+TEST(Sampler, ASaturatedChannelIsASensorFaultNotAForceLimit) {
+  // fz held at the ADC rail reads ~2 full scales (100 lb): that number is not a force, and
+  // the report must name the saturation, not the force limit.
+  Bench b(unfiltered());
+  b.dsp.faults().set_saturated(2, true);
+  const auto& s = b.cycle(axis(2, 1));
+  EXPECT_TRUE(s.has(flag::kSaturated));
+  EXPECT_TRUE(s.has(flag::kSensorFault));
+  EXPECT_TRUE(s.has(flag::kOverForceNow));  // where the reading is, for the operator's reset
+  EXPECT_FALSE(s.has(flag::kOverForceLimit));
+  b.dsp.faults().set_saturated(2, false);
+  // While the fault is latched, what the filters still carry does not add a second cause...
+  EXPECT_FALSE(b.cycle(axis(2, 20)).has(flag::kOverForceLimit));
+  // ...and once the operator acknowledged it, a real over-force trips at once again.
+  b.sampler.request_clear_latches();
+  const auto& after = b.cycle(axis(2, 20));
+  EXPECT_FALSE(after.has(flag::kSensorFault));
+  EXPECT_TRUE(after.has(flag::kOverForceLimit));
+}
+
 TEST(Sampler, SlowDspIsStaleOnlyWhenItStallsLongerThanTheBound) {
   SamplerConfig config;
   config.stale_cycles = 40;

@@ -202,6 +202,44 @@ TEST_F(CellsimRun, AnnouncesItsLinksServesTheSupervisorLineAndFeedsTheJr3) {
   EXPECT_NEAR(fz, -1.2, 0.2);
 }
 
+TEST_F(CellsimRun, SensorFaultsOnTheSupervisorLineActOnTheSharedJr3) {
+  start(" --clock real --parts circular-chamfered");
+  rac::val::SupervisorTerminal terminal(rac::val::SerialLine::open({links_["supervisor"], 9600}));
+  auto area = rac::jr3::open_sim_area(jr3_);
+  const auto count_x = [&] { return area.area.load(rac::jr3::offset::kCountX); };
+  const auto errors = [&] { return area.area.load(rac::jr3::offset::kErrors); };
+  const auto fz = [&] {
+    return area.area.load_signed(rac::jr3::offset::filter(0) + 2) * 50.0 / 16384.0;
+  };
+
+  auto r = terminal.execute("SENSOR FREEZE 400");
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_EQ(r.lines.at(0), "Sensor frozen for 400.000 ms");
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  const auto frozen_at = count_x();
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  EXPECT_EQ(count_x(), frozen_at);  // even the idle counter stopped: the host sees it stale
+  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  EXPECT_NE(count_x(), frozen_at);  // and it went on after 400 ms
+
+  r = terminal.execute("SENSOR SATURATE fz 300");
+  ASSERT_TRUE(r.ok) << r.error;
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  EXPECT_EQ(errors(), rac::jr3::error::kSatFx << 2);
+  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  EXPECT_EQ(errors(), 0);
+
+  const double before = fz();
+  ASSERT_TRUE(terminal.execute("SENSOR DRIFT 2").ok);
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  EXPECT_NEAR(fz() - before, 2.0, 0.5);  // filter 0 carries the sensor's own noise
+
+  r = terminal.execute("SENSOR SATURATE up");
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.error.find("axis 'up' is not one of fx fy fz mx my mz"), std::string::npos)
+      << r.error;
+}
+
 // A minimal ALTER host: acknowledges the handshake and answers every request with Z-.
 void answer_alter(rac::val::SerialLine& line, std::atomic<bool>& stop, std::atomic<int>& replies) {
   rac::val::FrameDecoder decoder;

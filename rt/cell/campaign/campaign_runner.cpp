@@ -18,22 +18,31 @@
 namespace rac::cell {
 namespace {
 
-// After a stop (force limit, abort...), the operator moves the peg away and resets.
+// After a stop (force limit, abort...), the operator moves the peg away and resets. An
+// operator's own stop or e-stop is theirs to clear: the campaign holds and runs no more.
 bool reposition(CellController& cell) {
+  if (cell.safety().active(SafetyCause::kOperatorStop) ||
+      cell.safety().active(SafetyCause::kEmergencyStop)) {
+    return false;
+  }
   (void)cell.supervisor("HOME");
   const auto r = cell.reset();
   return r.still_active.empty();
 }
 
 void progress(const InsertionReport& r, std::size_t total) {
-  std::fprintf(stderr, "insertion %d/%zu: %s, %d motions (%d alignment), %d new patterns\n", r.index,
-               total, r.result.c_str(), r.total_motions, r.alignment_motions, r.new_patterns);
+  std::fprintf(stderr, "insertion %d/%zu: %s, %d motions (%d alignment), %d new patterns\n",
+               r.index, total, r.result.c_str(), r.total_motions, r.alignment_motions,
+               r.new_patterns);
 }
 
 }  // namespace
 
 CampaignReport run_plan(CellController& cell, const CampaignPlan& plan, bool quiet,
                         const std::function<bool()>& cancelled) {
+  // Simulated time stands still between insertions too: the campaign's outcome then depends on
+  // simulated time only, never on how fast this thread gets through its set-up on a busy host.
+  const auto participant = cell.join_lockstep();
   CampaignReport report;
   report.campaign = plan.name;
   bool can_continue = true;
@@ -60,11 +69,13 @@ CampaignReport run_plan(CellController& cell, const CampaignPlan& plan, bool qui
 }
 
 CampaignReport run_campaign(const CampaignOptions& o) {
-  if (o.clock != "sim" && o.clock != "real") throw CampaignError("--clock must be sim or real, not " + o.clock);
+  if (o.clock != "sim" && o.clock != "real")
+    throw CampaignError("--clock must be sim or real, not " + o.clock);
   CampaignPlan plan = load_campaign(o.campaign_file);
   if (o.insertions) {
     if (*o.insertions < 1) throw CampaignError("--insertions must be at least 1");
-    if (static_cast<std::size_t>(*o.insertions) < plan.insertions.size()) plan.insertions.resize(static_cast<std::size_t>(*o.insertions));
+    if (static_cast<std::size_t>(*o.insertions) < plan.insertions.size())
+      plan.insertions.resize(static_cast<std::size_t>(*o.insertions));
   }
   if (!o.profile.empty()) plan.profile = o.profile;
   std::vector<InjectSpec> specs;
@@ -76,15 +87,23 @@ CampaignReport run_campaign(const CampaignOptions& o) {
       nnc::load_knowledge_base(o.config_dir / plan.kb, profile.learning.kb_capacity);
   std::filesystem::create_directories(o.out_dir);
 
-  SimulatedCell sim({o.config_dir, plan.insertions.front().parts, plan.seed, o.clock, o.out_dir / "cellsim.log"},
-                    config);
+  SimulatedCell sim(
+      {o.config_dir, plan.insertions.front().parts, plan.seed, o.clock, o.out_dir / "cellsim.log"},
+      config);
   CellController cell(config, profile, kb, sim.take_links(), o.out_dir);
-  cell.start();
-  for (const auto& s : specs) cell.inject(s);
-  const auto calibrate = cell.supervisor("CALIBRATE");
-  if (!calibrate.ok) throw CampaignError("cellsim refused CALIBRATE: " + calibrate.error);
-
-  CampaignReport report = run_plan(cell, plan, o.quiet);
+  CampaignReport report;
+  {
+    // This thread joins the lock-step before anything runs on simulated time (cellsim holds
+    // time at 0 until then), so start-up, calibration and the campaign all happen at the same
+    // simulated instants on every run. It leaves before the loops stop: they sleep on the
+    // clock and only wake when time moves.
+    const auto participant = cell.join_lockstep();
+    cell.start();
+    for (const auto& s : specs) cell.inject(s);
+    const auto calibrate = cell.supervisor("CALIBRATE");
+    if (!calibrate.ok) throw CampaignError("cellsim refused CALIBRATE: " + calibrate.error);
+    report = run_plan(cell, plan, o.quiet);
+  }
   cell.stop();
   sim.stop();
   write_file_atomically(o.out_dir / "report.json", to_json(report));

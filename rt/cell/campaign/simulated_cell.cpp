@@ -4,7 +4,8 @@
 
 namespace rac::cell {
 
-SimulatedCell::SimulatedCell(const SimulatedCellOptions& o, const RacConfig& config) : config_(config) {
+SimulatedCell::SimulatedCell(const SimulatedCellOptions& o, const RacConfig& config)
+    : config_(config) {
   std::vector<std::string> args{"--config-dir", o.config_dir.string(),
                                 "--parts",      o.parts,
                                 "--seed",       std::to_string(o.seed),
@@ -15,6 +16,9 @@ SimulatedCell::SimulatedCell(const SimulatedCellOptions& o, const RacConfig& con
   if (o.clock == "sim") {
     args.push_back("--clock-shm");
     args.push_back(rt::unique_shm_name("clock"));
+    // Simulated time starts when our first thread joins the lock-step, not when cellsim is
+    // ready: the time our own start-up takes must not shift the campaign (run_campaign).
+    args.push_back("--hold-until-joined");
   }
   process_ = std::make_unique<CellsimProcess>(own_bin_dir(), args, o.log_file);
   if (o.clock == "sim") sim_clock_.emplace(rt::SimClock::open(process_->link("clock")));
@@ -23,10 +27,9 @@ SimulatedCell::SimulatedCell(const SimulatedCellOptions& o, const RacConfig& con
 
 CellLinks SimulatedCell::take_links() {
   rt::Clock* clock = sim_clock_ ? static_cast<rt::Clock*>(&*sim_clock_) : &rt::real_clock();
-  return CellLinks{clock, jr3_.area,
-                   val::SerialLine::open({process_->link("alter"), config_.alter.baud}),
-                   val::SerialLine::open({process_->link("supervisor"), config_.supervisor.baud}),
-                   true};
+  return CellLinks{
+      clock, jr3_.area, val::SerialLine::open({process_->link("alter"), config_.alter.baud}),
+      val::SerialLine::open({process_->link("supervisor"), config_.supervisor.baud}), true};
 }
 
 }  // namespace rac::cell

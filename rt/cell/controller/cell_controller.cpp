@@ -73,6 +73,44 @@ std::string val_fault(const InjectSpec& spec, std::uint64_t cycles_ahead) {
   }
 }
 
+// How long saturate@... holds its channel at the ADC rail: an overload burst. Long enough for
+// the sampler to see it at any rate (it trips in the first cycle), short enough that the
+// operator's reset after it finds the sensor healthy again.
+constexpr double kSaturationBurstMs = 100.0;
+
+// The simulated JR3's fault (cellsim's SENSOR command, io/sim/dsp_fault_injector.hpp) for a
+// campaign fault, or "". Drift goes on fz, the axis the insertion loads.
+std::string sensor_fault(const InjectSpec& spec) {
+  char buf[96];
+  switch (spec.kind) {
+    case FaultKind::kSensorFreeze:
+      std::snprintf(buf, sizeof buf, "SENSOR FREEZE %.3f", *spec.millis);
+      return buf;
+    case FaultKind::kSaturate:
+      std::snprintf(buf, sizeof buf, "SENSOR SATURATE %s %.0f",
+                    std::string(axis_name(*spec.axis)).c_str(), kSaturationBurstMs);
+      return buf;
+    case FaultKind::kDrift:
+      std::snprintf(buf, sizeof buf, "SENSOR DRIFT %.4f fz", *spec.pounds);
+      return buf;
+    default:
+      return "";
+  }
+}
+
+// Faults only the simulated cell can produce (VAL's and the JR3's); the host-side ones
+// (alter-stall, nnc-stall) act on any links.
+bool needs_simulator(FaultKind kind) {
+  return kind != FaultKind::kAlterStall && kind != FaultKind::kNncStall;
+}
+
+// How long reset() lets a fault's condition go away (a thawing DSP, a filter decaying from
+// a saturated channel) before it judges each cause.
+constexpr rt::Nanos kResetSettle = rt::kNanosPerSecond;
+// The live sensor conditions behind a sensor fault or a force limit.
+constexpr std::uint32_t kSensorConditions = sample_flag::kStale | sample_flag::kDspError |
+                                            sample_flag::kSaturated | sample_flag::kOverForceNow;
+
 }  // namespace
 
 CellController::CellController(const RacConfig& config, CellProfile profile,
@@ -135,7 +173,8 @@ const RtStatus& CellController::start() {
   // campaign from starving the simulator on a two-core machine.
   const int sampler_prio = sim ? 0 : config_.threads.sampler_priority;
   const int alter_prio = sim ? 0 : config_.threads.alter_priority;
-  rt_.alter = alter_->start({"rac-alter", config_.threads.alter_cpu, alter_prio, std::size_t{64} * 1024});
+  alter_setup_ = {"rac-alter", config_.threads.alter_cpu, alter_prio, std::size_t{64} * 1024};
+  rt_.alter = alter_->start(alter_setup_);
   rt_.sampler = sampler_thread_->start(
       {"rac-sampler", config_.threads.sampler_cpu, sampler_prio, std::size_t{64} * 1024});
   drain_stop_.store(false);
@@ -181,7 +220,9 @@ std::vector<std::string> CellController::faults() const {
 }
 
 void CellController::drain_loop() {
-  std::array<std::uint64_t, kSafetyCauseCount> seen{};
+  // A latched cause trips again every sampler cycle until the operator's reset: log each
+  // activation once (a new activation has a new first trip time), not every trip.
+  std::array<std::optional<rt::Nanos>, kSafetyCauseCount> logged{};
   while (!drain_stop_.load(std::memory_order_acquire)) {
     while (sampler_.telemetry().try_pop()) ++telemetry_samples_;
     while (auto e = link_events_.try_pop()) {
@@ -189,9 +230,12 @@ void CellController::drain_loop() {
     }
     const auto snap = safety_.snapshot();
     for (std::size_t i = 0; i < snap.size(); ++i) {
-      if (snap[i].count == seen[i]) continue;
-      seen[i] = snap[i].count;
-      if (!snap[i].active) continue;
+      if (!snap[i].active) {
+        logged[i].reset();
+        continue;
+      }
+      if (snap[i].first_time == 0 || logged[i] == snap[i].first_time) continue;
+      logged[i] = snap[i].first_time;
       char buf[160];
       std::snprintf(buf, sizeof buf, "t=%.3f safety %s value=%.3f: safe state (zero increments, NNC paused)",
                     rt::to_seconds(snap[i].first_time), std::string(to_string(snap[i].cause)).c_str(),
@@ -230,6 +274,42 @@ bool CellController::start_alter_session(const InsertionPlan& plan) {
 void CellController::end_alter_session() {
   const auto r = supervisor("NOALTER");
   if (!r.ok) (void)supervisor("ABORT");
+  forget_session_val_faults();
+  log_link_counters();
+}
+
+void CellController::forget_session_val_faults() {
+  // VAL's fault plan counts cycles within a session: a fault planned "+K" in this session
+  // would fire again at the same cycle of every later one (silent@N even silences all of
+  // them). Clear it, and plan the campaign-cycle faults this session did not reach again at
+  // the next session's start.
+  if (session_val_faults_.empty()) return;
+  const auto r = supervisor("FAULT CLEAR");
+  if (!r.ok) log_event("VAL fault plan not cleared: " + r.error);
+  const std::uint64_t answered = alter_->cycles_answered();
+  std::lock_guard lock(step_faults_mutex_);
+  for (const auto& spec : session_val_faults_) {
+    if (spec.cycle && *spec.cycle > answered) step_faults_.push_back(spec);
+  }
+  session_val_faults_.clear();
+}
+
+void CellController::log_link_counters() {
+  // What the link absorbed (repeats, bad frames, line noise): cumulative since start.
+  const LinkStatus& s = motion_port_->status();
+  char buf[300];
+  std::snprintf(
+      buf, sizeof buf,
+      "link counters: sessions=%llu requests=%llu repeated=%llu aborts=%llu "
+      "bad_messages=%llu rx_frames=%llu rx_garbage=%llu rx_bad_check=%llu "
+      "rx_truncated=%llu",
+      static_cast<unsigned long long>(s.sessions), static_cast<unsigned long long>(s.requests),
+      static_cast<unsigned long long>(s.repeated), static_cast<unsigned long long>(s.aborts),
+      static_cast<unsigned long long>(s.bad_messages), static_cast<unsigned long long>(s.rx.frames),
+      static_cast<unsigned long long>(s.rx.garbage_bytes),
+      static_cast<unsigned long long>(s.rx.bad_check),
+      static_cast<unsigned long long>(s.rx.truncated));
+  log_event(buf);
 }
 
 bool CellController::save_ekb(const nnc::KnowledgeBase& kb) {
@@ -246,51 +326,91 @@ bool CellController::save_ekb(const nnc::KnowledgeBase& kb) {
 void CellController::plan_val_faults() {
   // Cycle-numbered VAL faults go to the simulator once a session runs (its fault plan counts
   // cycles within a session: "+K" from now).
-  std::lock_guard lock(step_faults_mutex_);
   const std::uint64_t now = alter_->cycles_answered();
-  for (auto it = step_faults_.begin(); it != step_faults_.end();) {
-    if (!it->cycle || *it->cycle <= now) {
-      ++it;
-      continue;
+  std::vector<InjectSpec> due;
+  {
+    std::lock_guard lock(step_faults_mutex_);
+    for (auto it = step_faults_.begin(); it != step_faults_.end();) {
+      if (!it->cycle || *it->cycle <= now) {
+        ++it;
+        continue;
+      }
+      due.push_back(*it);
+      it = step_faults_.erase(it);
     }
-    const auto spec = val_fault(*it, *it->cycle - now);
-    const auto r = supervisor("FAULT " + spec);
-    log_event("inject " + it->text + " as VAL fault " + spec + (r.ok ? "" : " refused: " + r.error));
-    it = step_faults_.erase(it);
   }
+  for (const auto& spec : due) {
+    const auto val = val_fault(spec, *spec.cycle - now);
+    const auto r = supervisor("FAULT " + val);
+    log_event("inject " + spec.text + " as VAL fault " + val +
+              (r.ok ? "" : " refused: " + r.error));
+    session_val_faults_.push_back(spec);
+  }
+}
+
+std::vector<InjectSpec> CellController::take_faults(int insertion, std::optional<int> step) {
+  const auto matches = [&](const InjectSpec& f) {
+    if (f.insertion != static_cast<std::uint64_t>(insertion)) return false;
+    return step ? f.step == static_cast<std::uint64_t>(*step) : !f.step.has_value();
+  };
+  std::vector<InjectSpec> due;
+  std::lock_guard lock(step_faults_mutex_);
+  for (auto it = step_faults_.begin(); it != step_faults_.end();) {
+    if (matches(*it)) {
+      due.push_back(*it);
+      it = step_faults_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+  return due;
+}
+
+val::SupervisorReply CellController::supervisor_outside_lockstep(const std::string& command) {
+  // A supervisor exchange blocks on the line, not on the clock. The lock-step simulator serves
+  // the line while it waits for its participants, so this thread stays one: the exchange
+  // takes no simulated time (io/sim/cell_process.cpp).
+  return supervisor(command);
+}
+
+// Due at the same simulated instant as the sampler (rank 0), the worker runs after it and
+// reads what the sampler published then.
+constexpr int kWorkerRank = 1;
+
+std::optional<rt::SimClock::Registration> CellController::join_lockstep() {
+  auto* sim = dynamic_cast<rt::SimClock*>(&clock_);
+  if (sim == nullptr || sim->registered_here()) return std::nullopt;
+  return sim->register_thread(kWorkerRank);
+}
+
+void CellController::fire_fault(const InjectSpec& spec) {
+  if (spec.kind == FaultKind::kNncStall) {
+    log_event("inject " + spec.text);
+    clock_.sleep_until(clock_.now() + rt::from_millis(*spec.millis));
+    return;
+  }
+  const auto val = val_fault(spec, 1);
+  const std::string command = !val.empty() ? "FAULT " + val : sensor_fault(spec);
+  if (command.empty() || !links_.simulated) {
+    log_event("inject " + spec.text + ": not available on these links (needs the simulated cell)");
+    return;
+  }
+  const auto r = supervisor_outside_lockstep(command);
+  if (!val.empty()) session_val_faults_.push_back(spec);
+  log_event("inject " + spec.text + " as " +
+            (val.empty() ? "sensor fault " + command : "VAL fault " + val) +
+            (r.ok ? "" : " refused: " + r.error));
 }
 
 void CellController::before_step(int insertion, int step) {
   refresh_status();
-  std::lock_guard lock(step_faults_mutex_);
-  for (auto it = step_faults_.begin(); it != step_faults_.end();) {
-    const bool now = it->insertion == static_cast<std::uint64_t>(insertion) &&
-                     (!it->step || it->step == static_cast<std::uint64_t>(step));
-    if (!now) {
-      ++it;
-      continue;
-    }
-    if (it->kind == FaultKind::kNncStall) {
-      log_event("inject " + it->text);
-      clock_.sleep_until(clock_.now() + rt::from_millis(*it->millis));
-    } else if (const auto spec = val_fault(*it, 1); !spec.empty() && links_.simulated) {
-      // A supervisor exchange blocks on the line, not on the clock: leave the lock-step while
-      // it runs, or the simulator would wait for this thread instead of answering it.
-      const bool was_registered = worker_registration_.has_value();
-      worker_registration_.reset();
-      const auto r = supervisor("FAULT " + spec);
-      if (auto* sim = dynamic_cast<rt::SimClock*>(&clock_); sim != nullptr && was_registered) {
-        worker_registration_.emplace(sim->register_thread());
-      }
-      log_event("inject " + it->text + " as VAL fault " + spec + (r.ok ? "" : " refused: " + r.error));
-    } else {
-      log_event("inject " + it->text + ": not available on these links (the simulated sensor takes no run-time faults)");
-    }
-    it = step_faults_.erase(it);
-  }
+  for (const auto& spec : take_faults(insertion, step)) fire_fault(spec);
 }
 
 InsertionReport CellController::insert(const InsertionPlan& plan, int index) {
+  // On the simulated clock this thread is a lock-step participant from the set-up to the end
+  // of the session (unless its caller already made it one for a whole campaign).
+  const auto participant = join_lockstep();
   InsertionReport failed = report_for(plan, index);
   if (!safety_.motion_allowed()) {
     failed.result = result_for(safety_);
@@ -321,25 +441,65 @@ InsertionReport CellController::insert(const InsertionPlan& plan, int index) {
                        &biased_before_,
                        &predict_time_,
                        &retrain_time_};
-  InsertionReport report;
-  // On the simulated clock the worker is a lock-step participant while it inserts.
-  auto* sim = dynamic_cast<rt::SimClock*>(&clock_);
-  if (sim != nullptr) worker_registration_.emplace(sim->register_thread());
-  report = run_insertion(ctx, plan, index);
-  worker_registration_.reset();
+  // Insertion-wide faults (drift) act before the procedure's free-space bias, which then
+  // sees them against the last insertion's.
+  for (const auto& spec : take_faults(index, std::nullopt)) fire_fault(spec);
+  const InsertionReport report = run_insertion(ctx, plan, index);
   end_alter_session();
+  discard_unsent_motion();
+  insertions_run_.store(true, std::memory_order_release);
   refresh_status();
   return report;
 }
 
-Safety::ResetResult CellController::reset() {
-  const auto& link = motion_port_->status();
-  const bool link_ok = link.state != LinkState::kLineBroken;
-  alter_->clear_fault();
+WrenchSample CellController::settle_sensor_for_reset() {
+  // A condition still there (a frozen DSP, a saturated channel, a filter still decaying from
+  // the rail) would latch again at once; and while the sensor fault stays latched its
+  // readings trip no force limit. So wait, up to kResetSettle, for the live condition to go,
+  // and only then acknowledge the latches.
+  const rt::Nanos give_up = clock_.now() + kResetSettle;
+  while ((sampler_.latest().read().flags & kSensorConditions) != 0 && clock_.now() < give_up) {
+    clock_.sleep_until(clock_.now() + rt::kNanosPerMilli);
+  }
   sampler_.request_clear_latches();
   // Give the sampler a few cycles to clear its latches and re-evaluate.
   clock_.sleep_until(clock_.now() + 10 * rt::kNanosPerMilli);
-  const auto latest = sampler_.latest().read();  // this thread is the mailbox's reader
+  return sampler_.latest().read();  // this thread is the mailbox's reader
+}
+
+void CellController::discard_unsent_motion() {
+  // A move the safe state stopped before the ALTER thread took it is still in the command
+  // channel, and the scheduler would send it with the first request of the next session:
+  // after the operator repositioned the arm, a motion nobody asked for. Only the ALTER
+  // thread may pop the channel, so stop it (the join orders its last pop before ours), drop
+  // the command here, and start it again.
+  if (commands_.size_approx() == 0) return;
+  // The ALTER thread may be asleep on the cell's clock (after a line break): on the lock-step
+  // clock that sleep ends only when this thread, a participant, sleeps too. So join it from a
+  // helper and keep time going meanwhile.
+  std::atomic<bool> stopped{false};
+  std::thread stopper([&] {
+    alter_->stop();
+    stopped.store(true, std::memory_order_release);
+  });
+  while (!stopped.load(std::memory_order_acquire)) {
+    clock_.sleep_until(clock_.now() + rt::kNanosPerMilli);
+  }
+  stopper.join();
+  std::size_t dropped = 0;
+  while (commands_.try_pop()) ++dropped;
+  (void)alter_->start(alter_setup_);
+  log_event("dropped " + std::to_string(dropped) +
+            " motion command(s) the safe state stopped before they were sent");
+}
+
+Safety::ResetResult CellController::reset() {
+  const auto& link = motion_port_->status();
+  // A broken line stays broken until it is reopened: neither the abort it caused nor the lost
+  // link is gone.
+  const bool line_ok = link.state != LinkState::kLineBroken;
+  alter_->clear_fault();
+  const WrenchSample latest = settle_sensor_for_reset();
   return safety_.reset([&](SafetyCause c) {
     switch (c) {
       case SafetyCause::kForceLimit: return !latest.has(sample_flag::kOverForceNow);
@@ -347,37 +507,33 @@ Safety::ResetResult CellController::reset() {
         return !latest.has(sample_flag::kStale) && !latest.has(sample_flag::kDspError) &&
                !latest.has(sample_flag::kSaturated);
       case SafetyCause::kAlterAbort:
-      case SafetyCause::kAlterNearMisses: return !alter_->fault();
-      case SafetyCause::kLinkLost: return link_ok;
+      case SafetyCause::kAlterNearMisses:
+        return line_ok && !alter_->fault();
+      case SafetyCause::kLinkLost:
+        return line_ok;
       default: return true;  // operator stop/e-stop and KB errors: the operator's reset clears them
     }
   });
 }
 
 void CellController::inject(const InjectSpec& spec) {
-  switch (spec.kind) {
-    case FaultKind::kAlterStall: {
-      const auto now = alter_->cycles_answered();
-      if (*spec.cycle <= now) throw InjectSpecError(spec.text + ": cycle " + std::to_string(*spec.cycle) + " has passed");
-      alter_->stall_replies(rt::from_millis(*spec.millis), *spec.cycle, 1);
-      break;
-    }
-    case FaultKind::kNncStall:
-    case FaultKind::kLineBreak:
-    case FaultKind::kValSilent:
-    case FaultKind::kSensorFreeze:
-    case FaultKind::kSaturate:
-    case FaultKind::kDrift: {
-      std::lock_guard lock(step_faults_mutex_);
-      step_faults_.push_back(spec);
-      break;
-    }
-    default: {
-      if (!links_.simulated) throw InjectSpecError(spec.text + ": needs the simulated cell");
-      std::lock_guard lock(step_faults_mutex_);
-      step_faults_.push_back(spec);
-      break;
-    }
+  if (needs_simulator(spec.kind) && !links_.simulated) {
+    throw InjectSpecError(spec.text + ": needs the simulated cell");
+  }
+  if (spec.kind == FaultKind::kDrift && spec.insertion == 1u &&
+      !insertions_run_.load(std::memory_order_acquire)) {
+    throw InjectSpecError(spec.text +
+                          ": a drift before the first insertion's bias is taken in by it (there "
+                          "is no earlier bias to compare with); use insertion=2 or later");
+  }
+  if (spec.kind == FaultKind::kAlterStall) {
+    const auto now = alter_->cycles_answered();
+    if (*spec.cycle <= now)
+      throw InjectSpecError(spec.text + ": cycle " + std::to_string(*spec.cycle) + " has passed");
+    alter_->stall_replies(rt::from_millis(*spec.millis), *spec.cycle, 1);
+  } else {
+    std::lock_guard lock(step_faults_mutex_);
+    step_faults_.push_back(spec);
   }
   log_event("planned " + spec.text);
 }

@@ -22,6 +22,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -81,8 +82,14 @@ class CellController {
   /// One insertion, as the operator would run it: the scenario (simulation: parts and
   /// start offset), an ALTER session, the insertion procedure, the end of the session.
   InsertionReport insert(const InsertionPlan& plan, int index);
+  /// On the simulated clock: makes the calling thread a lock-step participant for as long as
+  /// the returned registration lives, so simulated time stands still while it works between
+  /// insertions (a campaign holds one from its first insertion to its last, and comes out the
+  /// same on a loaded machine). nullopt on the real clock or when it already is one.
+  [[nodiscard]] std::optional<rt::SimClock::Registration> join_lockstep();
 
-  /// The operator's reset: clears each safety cause whose condition is gone.
+  /// The operator's reset: acknowledges the sensor's latches, lets a passing condition settle
+  /// (up to 1 s), then clears each safety cause whose condition is gone.
   Safety::ResetResult reset();
   /// Tares the sensor now (control thread). @return false on a sensor fault.
   bool bias_now();
@@ -93,9 +100,11 @@ class CellController {
   /// Runs a supervisor (VAL monitor) command and returns its reply.
   val::SupervisorReply supervisor(const std::string& command);
 
-  /// Schedules a fault (grammar in inject_spec.hpp). Host-side kinds act here; VAL- and
-  /// sensor-side kinds go to the simulator's FAULT command (simulation only).
-  /// @throw InjectSpecError when the kind cannot be injected on these links.
+  /// Schedules a fault (grammar in inject_spec.hpp). Host-side kinds act here; VAL-side kinds
+  /// go to the simulator's FAULT command, sensor-side kinds to cellsim's SENSOR command
+  /// (simulation only), each when its cycle, step or insertion comes.
+  /// @throw InjectSpecError when the kind cannot be injected on these links, or when it could
+  ///        not be seen (a cycle that has passed, a drift before the first bias).
   void inject(const InjectSpec& spec);
 
   /// Loads a knowledge base file as the new PKB/EKB (the old one stays on error).
@@ -130,6 +139,15 @@ class CellController {
   void end_alter_session();
   void before_step(int insertion, int step);
   void plan_val_faults();
+  void forget_session_val_faults();
+  void log_link_counters();
+  /// The planned faults of `insertion` at `step` (nullopt: the insertion-wide ones), removed.
+  std::vector<InjectSpec> take_faults(int insertion, std::optional<int> step);
+  /// Sends a step or insertion fault to its side (host, VAL or the JR3). Control thread.
+  void fire_fault(const InjectSpec& spec);
+  val::SupervisorReply supervisor_outside_lockstep(const std::string& command);
+  WrenchSample settle_sensor_for_reset();
+  void discard_unsent_motion();
   bool save_ekb(const nnc::KnowledgeBase& kb);
   void refresh_status();  // control thread
 
@@ -152,13 +170,15 @@ class CellController {
   std::unique_ptr<SamplerSensorPort> sensor_port_;
   std::unique_ptr<AlterMotionPort> motion_port_;
   RtStatus rt_;
+  rt::ThreadSetup alter_setup_;        // to restart the ALTER thread (discard_unsent_motion)
   rt::LatencyHistogram predict_time_;  // worker thread writes, reports read after
   rt::LatencyHistogram retrain_time_;
   bool biased_before_ = false;
-  std::optional<rt::SimClock::Registration> worker_registration_;  // lock-step, during insert()
   std::string current_parts_;
   std::mutex step_faults_mutex_;          // console thread adds, control thread fires
   std::vector<InjectSpec> step_faults_;  // insertion/step-triggered faults, not yet fired
+  std::vector<InjectSpec> session_val_faults_;  // sent to VAL in this session (control thread)
+  std::atomic<bool> insertions_run_{false};     // an insertion (and its bias) has run
   mutable std::mutex params_mutex_;
   InsertionConfig pending_insertion_;    // set_param writes, insert() copies at its start
   mutable std::mutex status_mutex_;

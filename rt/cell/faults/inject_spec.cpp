@@ -109,6 +109,11 @@ std::string_view to_string(FaultKind kind) noexcept {
   return "unknown";
 }
 
+std::string_view axis_name(int axis) noexcept {
+  if (axis < 0 || axis >= static_cast<int>(kAxes.size())) return "?";
+  return kAxes[static_cast<std::size_t>(axis)];
+}
+
 InjectSpec parse_inject_spec(std::string_view spec) {
   InjectSpec out;
   out.text = std::string(spec);

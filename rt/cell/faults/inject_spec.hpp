@@ -10,19 +10,30 @@
 //   alter-stall     cycle               ms      host stalls its reply on that ALTER cycle
 //   alter-squeeze   cycle               ms      VAL shortens that cycle's deadline
 //   frame-corrupt   cycle               -       VAL corrupts that request's checksum
-//   garbage         cycle               -       VAL sends garbage bytes before that request
+//   garbage         cycle               -       VAL sends 64 garbage bytes before that request
 //   drop-request    cycle               -       VAL skips that request
 //   line-break      insertion,step      -       the ALTER line is closed
-//   val-silent      insertion,step      -       VAL stops sending requests
+//   val-silent      insertion,step      -       VAL stops sending requests (that session)
 //   sensor-freeze   insertion,step      ms      the JR3 DSP stops updating for that long
-//   saturate        insertion,step      axis    a JR3 channel is driven into saturation
-//   drift           insertion           lb      the sensor's offset drifts by that much
+//   saturate        insertion,step      axis    a JR3 channel is held at its ADC rail, with its
+//                                               saturation error bit, for 100 ms (a burst)
+//   drift           insertion           lb      the sensor's fz offset moves by that much
 //   nnc-stall       insertion,step      ms      the NNC worker stalls before predicting
 //
 // Cycles count ALTER requests from the start of the campaign (1-based); insertions and
-// steps are 1-based as the report numbers them. alter-stall acts in real time: on the
-// lock-step simulated clock the simulator does not charge the host's turnaround, so use it
-// with --clock real.
+// steps are 1-based as the report numbers them. A step fault fires before that step's
+// motion is chosen; drift fires at the start of its insertion, before the free-space bias,
+// which then reports it against the last insertion's (so drift needs insertion >= 2 on a
+// controller that has not run an insertion yet: the first bias has nothing to compare with).
+// Durations are in the cell's time: on the lock-step simulated clock, simulated time.
+//
+// Where each acts (rt/cell/controller/cell_controller.cpp): alter-stall and nnc-stall on the
+// host, on any links; the VAL kinds through the simulated VAL's FAULT command
+// (io/val/sim/fault_plan.hpp) and the sensor kinds through cellsim's SENSOR command
+// (io/sim/dsp_fault_injector.hpp), so they need the simulated cell. VAL's faults last for
+// the session they were planned in. alter-stall acts in real time: on the lock-step
+// simulated clock the simulator does not charge the host's turnaround, so use it with
+// --clock real.
 #include <cstdint>
 #include <optional>
 #include <stdexcept>
@@ -46,6 +57,8 @@ enum class FaultKind : std::uint8_t {
 };
 
 std::string_view to_string(FaultKind kind) noexcept;
+/// "fx" .. "mz" for InjectSpec::axis 0..5 ("?" otherwise).
+std::string_view axis_name(int axis) noexcept;
 
 /// A bad spec; what() says which part is wrong and why.
 class InjectSpecError : public std::invalid_argument {

@@ -42,6 +42,9 @@ Safety::ResetResult Safety::reset(const CauseCheck& gone) {
       // Mask first, record second: a trip racing with this reset then leaves the mask bit set
       // (motion stays blocked) rather than a record nobody sees.
       active_mask_.fetch_and(~(1u << static_cast<unsigned>(i)), std::memory_order_acq_rel);
+      // No first trip yet: a reader that sees the next activation before its time is
+      // written sees 0, not this one's time.
+      records_[static_cast<std::size_t>(i)].first_time.store(0, std::memory_order_relaxed);
       records_[static_cast<std::size_t>(i)].active.store(false, std::memory_order_release);
       result.cleared.push_back(cause);
     } else {

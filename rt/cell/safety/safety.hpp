@@ -48,7 +48,8 @@ std::string_view to_string(SafetyCause cause) noexcept;
 struct SafetyEvent {
   SafetyCause cause{};
   bool active = false;
-  rt::Nanos first_time = 0;  // clock time of the first trip since the last reset
+  rt::Nanos first_time = 0;  // clock time of the first trip since the last reset (0 while
+                             // an activation's first trip is still being recorded)
   double value = 0;          // e.g. the force [lb] that tripped it, or VAL's error code
   std::uint64_t count = 0;   // trips since the process started
 };

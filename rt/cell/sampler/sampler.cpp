@@ -95,7 +95,11 @@ std::uint32_t Sampler::check_limits(const jr3::Wrench& w) noexcept {
   const bool over = w.head<3>().cwiseAbs().maxCoeff() >= config_.force_limit_lb ||
                     w.tail<3>().cwiseAbs().maxCoeff() >= config_.moment_limit_lbin;
   if (!over) return 0;
-  latched_ |= sample_flag::kOverForceLimit;
+  // A faulted sensor's numbers are not forces: a saturated channel reads the ADC rail, and the
+  // filters ring with it for a while after. The sensor fault already holds the cell, so only
+  // a trusted sensor latches the force limit (and names it as the cause); the live bit still
+  // says where the reading is, for the operator's reset.
+  if ((latched_ & sample_flag::kSensorFault) == 0) latched_ |= sample_flag::kOverForceLimit;
   return sample_flag::kOverForceNow;
 }
 

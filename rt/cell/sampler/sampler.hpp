@@ -9,7 +9,9 @@
 //  - into the steady-state capture's feed while a capture is armed (steady_state_capture.hpp).
 // Detection (wrench_sample.hpp flags):
 //  - force limit: any |fx|,|fy|,|fz| >= force_limit or |mx|,|my|,|mz| >= moment_limit on the
-//    compensated wrench latches kOverForceLimit in the same cycle;
+//    compensated wrench latches kOverForceLimit in the same cycle — unless the sensor fault is
+//    latched: a faulted sensor's numbers are not forces (a saturated channel reads the ADC
+//    rail), and the fault already stops the arm; kOverForceNow still follows the reading;
 //  - sensor fault (latched kSensorFault): count1 not advancing for stale_cycles cycles, or
 //    count_x (the DSP's idle counter) stopping as long, or a DSP error bit (watchdog, memory,
 //    CRC, sensor change), or saturation — raised in the cycle the condition is met (the stale

@@ -22,8 +22,11 @@ constexpr std::uint32_t kReadFailed = 1u << 6;      // every read attempt was to
 constexpr std::uint32_t kNewData = 1u << 7;         // count1 advanced since the last cycle
 constexpr std::uint32_t kTaring = 1u << 8;          // a host-side tare is averaging
 constexpr std::uint32_t kOverForceNow = 1u << 9;    // this sample itself is over a limit (live)
-/// Flags that mean the reading must not be trusted for learning.
-constexpr std::uint32_t kUntrusted = kSaturated | kStale | kDspError | kSensorFault | kReadFailed;
+/// Flags that mean the reading must not be trusted for learning. A torn read (kReadFailed) is
+/// not one of them: the sample then carries the last good reading, as a cycle without new data
+/// does, and a run of failed reads becomes kStale after stale_cycles. (On a loaded machine the
+/// simulated DSP is preempted mid-update now and then; one such cycle must not void a pattern.)
+constexpr std::uint32_t kUntrusted = kSaturated | kStale | kDspError | kSensorFault;
 }  // namespace sample_flag
 
 struct WrenchSample {
