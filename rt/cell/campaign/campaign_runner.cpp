@@ -1,6 +1,7 @@
 #include "rt/cell/campaign/campaign_runner.hpp"
 
 #include <cstdio>
+#include <exception>
 #include <iostream>
 
 #include "io/jr3/mapping.hpp"
@@ -51,7 +52,16 @@ CampaignReport run_plan(CellController& cell, const CampaignPlan& plan, bool qui
     const int index = static_cast<int>(i + 1);
     InsertionReport r;
     if (can_continue) {
-      r = cell.insert(plan.insertions[i], index);
+      try {
+        r = cell.insert(plan.insertions[i], index);
+      } catch (const std::exception& e) {
+        // A link that stops answering (the supervisor line, cellsim gone) ends the campaign,
+        // but the insertions run so far and this one's cause still reach the report.
+        r = report_for(plan.insertions[i], index);
+        r.result = "stopped";
+        r.comment = std::string("controller error: ") + e.what();
+        can_continue = false;
+      }
     } else {
       r = report_for(plan.insertions[i], index);
       r.result = "stopped";
