@@ -28,6 +28,7 @@ volatile std::sig_atomic_t g_stop = 0;
 void on_signal(int) { g_stop = 1; }
 
 constexpr rt::Nanos kSamplePeriod = rt::kNanosPerSecond / 8000;  // 125 µs
+constexpr rt::Nanos kLockstepReplyTimeout = 5 * rt::kNanosPerSecond;  // real time
 
 // True once our standard input is at end of file (the parent is gone). Non-blocking.
 bool parent_gone() {
@@ -224,6 +225,10 @@ int run_cell(const RunOptions& o) {
   val::ValSimConfig vc;
   vc.alter.period = rt::from_millis(o.period_ms);
   vc.alter.baud = o.baud;
+  // Lock-step: simulated time stands still while VAL waits for the reply, so this wait only
+  // tells a host that is gone from one that was not scheduled; on a loaded two-core machine the
+  // latter can take more than a second (a reply that comes later is a late one, repeated).
+  vc.lockstep_reply_timeout = kLockstepReplyTimeout;
   vc.home = val::Pose{0.0, 0.0, config.start_height_mm, 0.0, 0.0, 0.0};
   val::ValSimulator val(vc, alter_pty.take_master(), supervisor_pty.take_master(), clock,
                         lockstep ? val::TimingMode::kLockStep : val::TimingMode::kRealTime);
