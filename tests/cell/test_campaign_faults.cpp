@@ -382,6 +382,8 @@ TEST(CampaignFaults, AFrozenSensorIsASensorFaultAndTheCellResumesAfterIt) {
   EXPECT_NE(run.event("as sensor fault SENSOR FREEZE 200.000"), "") << run.all_events();
   EXPECT_EQ(run.event("refused"), "") << run.all_events();
   expect_safe_stop_then_resume(run, "sensor_fault", {"sensor_fault"});
+  // Latched, the cause trips again every sampler cycle until the reset: it is logged once.
+  EXPECT_EQ(run.count_events(" safety "), 1) << run.all_events();
   const int motions = run.insertion(0).at("total_motions").get<int>();
   EXPECT_GE(motions, 4);  // it stopped at the fault, not before...
   EXPECT_LE(motions, 5);  // ...and at once (the step in flight at most)
@@ -395,6 +397,7 @@ TEST(CampaignFaults, ASaturatedChannelIsReportedAsASensorFaultNotAForceLimit) {
   expect_safe_stop_then_resume(run, "sensor_fault", {"sensor_fault"});
   // The rail reads ~100 lb: not a force, so no second, wrong cause.
   EXPECT_EQ(run.event(" safety force_limit "), "") << run.all_events();
+  EXPECT_EQ(run.count_events(" safety "), 1) << run.all_events();
   EXPECT_LE(run.insertion(0).at("total_motions").get<int>(), 5);
 }
 
