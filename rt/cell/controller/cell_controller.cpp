@@ -444,7 +444,7 @@ InsertionReport CellController::insert(const InsertionPlan& plan, int index) {
   // Insertion-wide faults (drift) act before the procedure's free-space bias, which then
   // sees them against the last insertion's.
   for (const auto& spec : take_faults(index, std::nullopt)) fire_fault(spec);
-  const InsertionReport report = run_insertion(ctx, plan, index);
+  InsertionReport report = run_insertion(ctx, plan, index);  // not const: returned by move
   end_alter_session();
   discard_unsent_motion();
   insertions_run_.store(true, std::memory_order_release);
