@@ -1,9 +1,42 @@
 # Shared by the scripts: configure and build one build folder.
-# rac_build DIR [cmake args...]
-rac_build() {
+# Ninja and ccache are used when present (scripts/setup installs both): a rebuild of an
+# unchanged tree, or a second build folder of the same sources, then costs seconds.
+if command -v ccache >/dev/null 2>&1; then
+  export CCACHE_DIR=${CCACHE_DIR:-$HOME/.cache/ccache}
+  export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$RAC_ROOT}  # relative paths: clones share the cache
+  RAC_LAUNCHER=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
+else
+  RAC_LAUNCHER=()
+fi
+if command -v ninja >/dev/null 2>&1; then RAC_GENERATOR=(-G Ninja); else RAC_GENERATOR=(); fi
+
+# rac_configure DIR [cmake args...]: configures DIR (log in DIR.configure.log). A folder
+# configured earlier with another generator is configured anew.
+rac_configure() {
   local dir=$1
   shift
-  cmake -S "$RAC_ROOT" -B "$RAC_ROOT/$dir" -DCMAKE_BUILD_TYPE=Release "$@" >"$RAC_ROOT/$dir.configure.log" 2>&1 ||
+  if [[ -f "$RAC_ROOT/$dir/CMakeCache.txt" ]] && ((${#RAC_GENERATOR[@]})) &&
+    ! grep -q '^CMAKE_GENERATOR:INTERNAL=Ninja$' "$RAC_ROOT/$dir/CMakeCache.txt"; then
+    rm -rf "${RAC_ROOT:?}/$dir"
+  fi
+  cmake -S "$RAC_ROOT" -B "$RAC_ROOT/$dir" "${RAC_GENERATOR[@]}" "${RAC_LAUNCHER[@]}" \
+    -DCMAKE_BUILD_TYPE=Release "$@" >"$RAC_ROOT/$dir.configure.log" 2>&1 ||
     { cat "$RAC_ROOT/$dir.configure.log"; return 1; }
-  cmake --build "$RAC_ROOT/$dir" -j"$(nproc)"
+}
+
+# rac_build DIR [cmake args...] [-- targets...]: configures and builds DIR (all targets, or
+# only the ones after --).
+rac_build() {
+  local dir=$1 args=() targets=()
+  shift
+  while (($#)); do
+    if [[ $1 == -- ]]; then shift; targets=("$@"); break; fi
+    args+=("$1"); shift
+  done
+  rac_configure "$dir" "${args[@]}"
+  if ((${#targets[@]})); then
+    cmake --build "$RAC_ROOT/$dir" -j"$(nproc)" --target "${targets[@]}"
+  else
+    cmake --build "$RAC_ROOT/$dir" -j"$(nproc)"
+  fi
 }
