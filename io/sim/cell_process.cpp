@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <atomic>
 #include <csignal>
+#include <cstdio>
 #include <iostream>
 #include <optional>
 #include <thread>
@@ -28,7 +29,6 @@ volatile std::sig_atomic_t g_stop = 0;
 void on_signal(int) { g_stop = 1; }
 
 constexpr rt::Nanos kSamplePeriod = rt::kNanosPerSecond / 8000;  // 125 µs
-constexpr rt::Nanos kLockstepReplyTimeout = 5 * rt::kNanosPerSecond;  // real time
 
 // True once our standard input is at end of file (the parent is gone). Non-blocking.
 bool parent_gone() {
@@ -61,21 +61,44 @@ void report_cycle(val::CycleResult r, const val::ValSimulator& val) {
   if (what != nullptr) {
     std::cerr << "cellsim: ALTER " << what << " at cycle " << val.stats().cycles << std::endl;
   }
+  if (r == val::CycleResult::kLate) {
+    // Who was late: VAL's own lateness is already taken off; what is left beyond the wire time
+    // is the host's turnaround plus the transport (the host logs its turnaround for the cycle).
+    const val::CycleTiming& t = val.last_cycle_timing();
+    char line[200];
+    if (t.reply_arrival < 0) {
+      std::snprintf(line, sizeof line, "cellsim: late reply at cycle %llu: none by the deadline",
+                    static_cast<unsigned long long>(val.stats().cycles));
+    } else {
+      std::snprintf(
+          line, sizeof line,
+          "cellsim: late reply at cycle %llu: %.3f ms beyond the wire time (host turnaround "
+          "+ transport); VAL's own wake-up lag %.3f ms not charged",
+          static_cast<unsigned long long>(val.stats().cycles), rt::to_millis(t.beyond_wire),
+          rt::to_millis(t.own_lag));
+    }
+    std::cerr << line << std::endl;
+  }
 }
 
 // In real time the simulator stands in for hardware with hard timing of its own (VAL's 28 ms
-// cycle, the DSP's 8 kHz): both threads ask for SCHED_FIFO, below the controller's loops
-// (sampler 80, ALTER 90), so a loaded machine does not make VAL late or the JR3 stale. Without
-// the privilege they run as they can (reported once on stderr).
-constexpr int kValPriority = 70;
-constexpr int kSensorPriority = 60;
+// cycle, the DSP's 8 kHz): both threads ask for SCHED_FIFO, just below the controller's loop
+// they feed, on that loop's CPU (the file comment says why). Without the privilege they run as
+// they can (reported once on stderr, and visible in the controller's thread placement).
+void report_setup(const rt::SetupReport& r, const char* thread) {
+  if (!r.affinity.ok || !r.scheduler.ok)
+    std::cerr << "cellsim: " << thread << ": " << r.to_text() << std::endl;
+}
 
 // Real time: VAL on this thread, the DSP on a sensor thread at 8 samples per millisecond.
-void run_real(val::ValSimulator& val, SimulatedCell& cell, jr3::DspEmulator& dsp) {
-  (void)rt::configure_current_thread({"cellsim-val", -1, kValPriority});
+void run_real(val::ValSimulator& val, SimulatedCell& cell, jr3::DspEmulator& dsp,
+              const RunOptions& o) {
+  report_setup(rt::configure_current_thread({"cellsim-val", o.val_cpu, o.val_priority}),
+               "cellsim-val");
   std::atomic<bool> running{true};
   std::thread sensor([&] {
-    (void)rt::configure_current_thread({"cellsim-jr3", -1, kSensorPriority});
+    report_setup(rt::configure_current_thread({"cellsim-jr3", o.dsp_cpu, o.dsp_priority}),
+                 "cellsim-jr3");
     rt::Clock& clock = rt::real_clock();
     rt::Nanos next = clock.now();
     while (running.load(std::memory_order_relaxed)) {
@@ -117,12 +140,13 @@ std::uint64_t samples_in_batch(const rt::SimClock& clock, rt::Nanos now, std::ui
 }
 
 // Waits until every lock-step participant sleeps until a later time, rank by rank, serving the
-// supervisor line meanwhile: a participant's exchange (PARTS, PLACE, EXECUTE ALTER, FAULT ...) takes
-// no simulated time, so a campaign comes out the same however long it takes in real time.
+// supervisor line meanwhile: a participant's exchange (PARTS, PLACE, EXECUTE ALTER, FAULT ...)
+// takes no simulated time, so a campaign comes out the same however long it takes in real time.
 // @return false when the parent is gone (its participants will never sleep again).
 bool wait_for_participants(rt::SimClock& clock, val::ValSimulator& val) {
   if (clock.participants() == 0) return true;
-  const rt::Nanos give_up = rt::real_clock().now() + 5 * rt::kNanosPerSecond;
+  // No real-time limit: a participant that is slow in real time (descheduled, in a long
+  // fsync) is waited for; one whose process is gone is not (the parent check).
   rt::Nanos next_parent_check = rt::real_clock().now() + 100 * rt::kNanosPerMilli;
   do {  // one rank at a time (rt/core/sim_clock.hpp): producers before consumers
     while (!clock.wait_until_quiescent(rt::kNanosPerMilli)) {
@@ -131,11 +155,6 @@ bool wait_for_participants(rt::SimClock& clock, val::ValSimulator& val) {
       if (now > next_parent_check) {
         if (parent_gone()) return false;
         next_parent_check = now + 100 * rt::kNanosPerMilli;
-      }
-      if (now > give_up) {
-        std::cerr << "cellsim: a simulated-clock participant is not waiting (5 s); going on"
-                  << std::endl;
-        return true;
       }
     }
   } while (clock.release_next_rank());
@@ -225,14 +244,13 @@ int run_cell(const RunOptions& o) {
   val::ValSimConfig vc;
   vc.alter.period = rt::from_millis(o.period_ms);
   vc.alter.baud = o.baud;
-  // Lock-step: simulated time stands still while VAL waits for the reply, so this wait only
-  // tells a host that is gone from one that was not scheduled; on a loaded two-core machine the
-  // latter can take more than a second (a reply that comes later is a late one, repeated).
-  vc.lockstep_reply_timeout = kLockstepReplyTimeout;
   vc.home = val::Pose{0.0, 0.0, config.start_height_mm, 0.0, 0.0, 0.0};
   val::ValSimulator val(vc, alter_pty.take_master(), supervisor_pty.take_master(), clock,
                         lockstep ? val::TimingMode::kLockStep : val::TimingMode::kRealTime);
   val.set_arm(&cell);
+  // Lock-step: simulated time stands still while VAL waits for the host, however long that
+  // takes in real time; the wait ends only when the host (our parent) is gone.
+  val.set_peer_alive([] { return !parent_gone(); });
   val.set_command_hook([&cell, &val](std::string_view verb, std::string_view args) {
     return cell.command(verb, args, val.alter_active());
   });
@@ -253,7 +271,7 @@ int run_cell(const RunOptions& o) {
   if (lockstep) {
     run_lockstep(val, cell, dsp, *sim_clock, vc.alter.period, o.hold_until_joined);
   } else {
-    run_real(val, cell, dsp);
+    run_real(val, cell, dsp, o);
   }
   std::cout << val.status_line() << std::endl;
   if (cell.dropped_events() != 0) {

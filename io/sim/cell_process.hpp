@@ -26,6 +26,14 @@
 // freeze of 200 ms is 200 ms of simulated time in lock-step. VAL's own faults stay FAULT
 // (io/val/sim/fault_plan.hpp).
 //
+// Fair witness (real clock): this VM can stop one virtual CPU for 5-36 ms. A real JR3 DSP
+// never stalls, so the simulated one must not stall where the sampler does not: its thread
+// runs on the sampler's CPU just below the sampler's priority (rac passes --dsp-cpu and
+// --dsp-priority), so a stall of that CPU stops both together and the sampler never counts
+// cycles without a sample it could have had. VAL likewise runs on the ALTER thread's CPU just
+// below it, and knows its own wake-up lateness (io/val/sim/val_simulator.hpp: simulator lag
+// is counted, never charged to the host).
+//
 // Threads: the main thread runs VAL (and the physics of each move); the sensor thread (real
 // mode) owns the sensor physics and the DSP, fed through lock-free channels (move events and
 // SENSOR faults). In lock-step the main thread does both.
@@ -49,6 +57,13 @@ struct RunOptions {
   std::vector<std::string> faults;  ///< VAL fault specs (io/val/sim/fault_plan.hpp)
   bool calibrated = false;          ///< start calibrated (no CALIBRATE needed)
   bool hold_until_joined = false;   ///< sim clock: time stays at 0 until a participant joins
+  /// Real clock: where the simulated hardware's threads run (-1: any CPU; priority 0: normal
+  /// scheduling). The controller passes its sampler's CPU and a priority just below it for the
+  /// DSP, its ALTER thread's CPU and a priority just below it for VAL (see run_real()).
+  int dsp_cpu = -1;
+  int dsp_priority = 60;
+  int val_cpu = -1;
+  int val_priority = 70;
   double place[3] = {0.0, 0.0, 0.0};
 };
 

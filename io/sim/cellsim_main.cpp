@@ -2,6 +2,7 @@
 //   cellsim run   [--config-dir D] [--parts NAME] [--seed N] [--clock real|sim] [--clock-shm S]
 //                 [--jr3-shm S] [--baud B] [--supervisor-baud B] [--period-ms P]
 //                 [--place dx,dy,drz] [--fault SPEC]... [--calibrated] [--hold-until-joined]
+//                 [--dsp-cpu N] [--dsp-priority P] [--val-cpu N] [--val-priority P]
 //   cellsim probe --parts NAME --pose x,y,z,rx,ry,rz [--via POSE]... [--config-dir D] [--friction
 //   MU]
 //                 [--linear-stiffness K] [--angular-stiffness K]
@@ -94,6 +95,18 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1.0, 1000.0));
   run_cmd->add_option("--place", place, "initial offset dx,dy,drz [mm, mm, deg]");
   run_cmd->add_option("--fault", run.faults, "VAL fault kind@cycle[:arg] (repeatable)");
+  run_cmd->add_option("--dsp-cpu", run.dsp_cpu, "real clock: CPU of the JR3 DSP thread (-1: any)")
+      ->check(CLI::Range(-1, 1023));
+  run_cmd
+      ->add_option("--dsp-priority", run.dsp_priority,
+                   "real clock: SCHED_FIFO priority of the DSP thread (0: normal)")
+      ->check(CLI::Range(0, 99));
+  run_cmd->add_option("--val-cpu", run.val_cpu, "real clock: CPU of VAL's thread (-1: any)")
+      ->check(CLI::Range(-1, 1023));
+  run_cmd
+      ->add_option("--val-priority", run.val_priority,
+                   "real clock: SCHED_FIFO priority of VAL's thread (0: normal)")
+      ->check(CLI::Range(0, 99));
   run_cmd->add_flag("--calibrated", run.calibrated, "start calibrated (no CALIBRATE needed)");
 
   rac::sim::TeachOptions teach;

@@ -8,6 +8,23 @@
 // no allocation, no lock. Asio never appears in this header.
 //
 // Thread rule: open/close on a set-up thread; read_some/write_all from one thread each.
+//
+// Delivery latency (measured on the 6.x development VM, issue 12): a write to a pty, like a
+// byte a UART receives, reaches the reader through the tty layer's flip buffer, which Linux
+// (since 3.15) always flushes from a kernel worker (tty_flip_buffer_push queues the flush as
+// work; kworker/u*, SCHED_OTHER nice 0, on the machines measured). On a
+// loaded machine that worker waited 12.2 ms behind ordinary load, on top of vCPU stalls. The
+// old per-port low_latency shortcut (flush in the caller's context) is gone, so no tty set-up
+// keeps delivery out of that queue; what Linux does allow:
+//  - keep the worker's CPUs free of competing load: /sys/devices/virtual/workqueue/cpumask
+//    (unbound workers) to the housekeeping CPU, with the load elsewhere, or run the load at a
+//    lower weight (nice / SCHED_IDLE / a cgroup) than the kworker;
+//  - on a real serial adapter: `setserial /dev/ttyS1 low_latency` still lowers the 8250's
+//    receive FIFO trigger / timeout (bytes reach the flip buffer sooner); on PREEMPT_RT give
+//    the UART's IRQ thread (irq/NN-ttyS1) SCHED_FIFO above the ALTER thread (chrt -f -p 95),
+//    and the unbound kworkers a real-time priority or a CPU without SCHED_OTHER load.
+// The development machine is shared, so none of this is set here: instead the simulated VAL
+// reports a reply late in the transport as such (val_simulator.hpp), never as the host's.
 #include <cstddef>
 #include <cstdint>
 #include <memory>

@@ -8,6 +8,8 @@ add_library(rac_rt_core STATIC
   periodic_loop.cpp
   realtime_thread.cpp
   rt_capability.cpp
+  run_delay.cpp
+  thread_placement.cpp
   shared_memory.cpp
   sim_clock.cpp
 )

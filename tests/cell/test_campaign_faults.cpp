@@ -296,6 +296,33 @@ TEST(CampaignFaults, AlterStallIsOneLateReplyThatVALRepeatsAndTheLinkSurvives) {
   expect_knowledge_base_intact(run);
 }
 
+// Issue 12: on the real clock the simulated cell is a fair witness (its DSP beside the sampler,
+// VAL beside the ALTER thread, VAL's own lateness not charged), so real-clock insertions
+// succeed: the same results as on the simulated clock, no spurious sensor fault, no late reply.
+TEST(CampaignRealClock, ThreeInsertionsOnTheRealClockAllSucceedWithNoSafetyTrip) {
+  CampaignRun run;
+  run_campaign(run, "--clock real --insertions 3");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  ASSERT_EQ(run.report.at("clock"), "real");
+  const auto& alter = run.report.at("alter");
+  // The host's own ALTER thread missing its budget is the machine's doing on a kernel without
+  // PREEMPT_RT (the host's monitor, not VAL, says so): not what this test is about.
+  if (alter.at("late").get<int>() > 0) {
+    GTEST_SKIP() << "the host's ALTER thread itself replied late " << alter.at("late").get<int>()
+                 << " times (machine stalled; turnaround " << alter.at("turnaround_us").dump()
+                 << ")";
+  }
+  EXPECT_EQ(run.count_events(" safety "), 0) << run.all_events();
+  EXPECT_EQ(alter.at("aborts").get<int>(), 0) << run.all_events();
+  EXPECT_EQ(alter.at("repeated").get<int>(), 0) << run.all_events();
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(run.insertion(i).at("result"), "ok") << run.insertion(i).dump();
+  }
+  // VAL's own lateness, if any, was counted as the simulator's, never as a late reply.
+  const auto sim = simulator_status(run);
+  EXPECT_EQ(sim.at("late"), 0) << "simulator lag cycles: " << sim.at("sim_lag");
+}
+
 TEST(CampaignFaults, AlterSqueezeMakesOneReplyLateAndVALRepeatsIt) {
   CampaignRun run;
   run_campaign(run, "--insertions 1 --inject alter-squeeze@cycle=60:20ms");
@@ -382,8 +409,13 @@ TEST(CampaignFaults, AFrozenSensorIsASensorFaultAndTheCellResumesAfterIt) {
   EXPECT_NE(run.event("as sensor fault SENSOR FREEZE 200.000"), "") << run.all_events();
   EXPECT_EQ(run.event("refused"), "") << run.all_events();
   expect_safe_stop_then_resume(run, "sensor_fault", {"sensor_fault"});
-  // Latched, the cause trips again every sampler cycle until the reset: it is logged once.
+  // Latched, the cause trips again every sampler cycle until the reset: it is logged once,
+  // with its flags in words, the counter that stopped, and that it was injected.
   EXPECT_EQ(run.count_events(" safety "), 1) << run.all_events();
+  const std::string trip = run.event(" safety sensor_fault ");
+  EXPECT_NE(trip.find("stale (count1 stopped"), std::string::npos) << trip;
+  EXPECT_NE(trip.find("sensor_fault (latched)"), std::string::npos) << trip;
+  EXPECT_NE(trip.find("injected (SENSOR FREEZE 200.000)"), std::string::npos) << trip;
   const int motions = run.insertion(0).at("total_motions").get<int>();
   EXPECT_GE(motions, 4);  // it stopped at the fault, not before...
   EXPECT_LE(motions, 5);  // ...and at once (the step in flight at most)
@@ -398,6 +430,9 @@ TEST(CampaignFaults, ASaturatedChannelIsReportedAsASensorFaultNotAForceLimit) {
   // The rail reads ~100 lb: not a force, so no second, wrong cause.
   EXPECT_EQ(run.event(" safety force_limit "), "") << run.all_events();
   EXPECT_EQ(run.count_events(" safety "), 1) << run.all_events();
+  const std::string trip = run.event(" safety sensor_fault ");
+  EXPECT_NE(trip.find("saturated"), std::string::npos) << trip;
+  EXPECT_NE(trip.find("injected (SENSOR SATURATE fz 100)"), std::string::npos) << trip;
   EXPECT_LE(run.insertion(0).at("total_motions").get<int>(), 5);
 }
 

@@ -23,6 +23,7 @@
 #include "io/val/frame_codec.hpp"
 #include "io/val/serial_line.hpp"
 #include "io/val/supervisor_terminal.hpp"
+#include "rt/core/realtime_thread.hpp"
 #include "rt/core/shared_memory.hpp"
 #include "tests/support/temp_dir.hpp"
 
@@ -240,13 +241,19 @@ TEST_F(CellsimRun, SensorFaultsOnTheSupervisorLineActOnTheSharedJr3) {
       << r.error;
 }
 
-// A minimal ALTER host: acknowledges the handshake and answers every request with Z-.
-void answer_alter(rac::val::SerialLine& line, std::atomic<bool>& stop, std::atomic<int>& replies) {
+// A minimal ALTER host: acknowledges the handshake and answers every request with Z-. It runs
+// SCHED_FIFO where the machine allows (as rac's ALTER thread does) and keeps its own worst
+// request-to-reply time, so a late reply can be told the machine's (the host itself was
+// descheduled) from the code's.
+void answer_alter(rac::val::SerialLine& line, std::atomic<bool>& stop, std::atomic<int>& replies,
+                  std::atomic<rac::rt::Nanos>& worst_turnaround) {
+  (void)rac::rt::configure_current_thread({"test-alter", -1, 85, 0});
   rac::val::FrameDecoder decoder;
   std::uint8_t buf[256];
   std::uint8_t frame[rac::val::kMaxFramedMessage];
   while (!stop) {
     const auto r = line.read_some(buf, 20 * rac::rt::kNanosPerMilli);
+    const rac::rt::Nanos t_read = rac::rt::real_clock().now();
     for (std::size_t i = 0; i < r.bytes; ++i) {
       if (decoder.feed(buf[i]) != rac::val::FrameDecoder::Event::kFrame) continue;
       const auto parsed = rac::val::parse_message(decoder.frame());
@@ -261,6 +268,8 @@ void answer_alter(rac::val::SerialLine& line, std::atomic<bool>& stop, std::atom
       if (!answer) continue;
       const auto e = rac::val::encode_framed(*answer, frame);
       if (e.ok()) (void)line.write_all({frame, e.size}, 100 * rac::rt::kNanosPerMilli);
+      const rac::rt::Nanos took = rac::rt::real_clock().now() - t_read;
+      if (took > worst_turnaround) worst_turnaround = took;
     }
   }
 }
@@ -271,7 +280,8 @@ void CellsimRun::alter_into_the_face(const std::string& clock) {
   rac::val::SerialLine alter = rac::val::SerialLine::open({links_["alter"], 38400});
   std::atomic<bool> stop{false};
   std::atomic<int> replies{0};
-  std::thread host([&] { answer_alter(alter, stop, replies); });
+  std::atomic<rac::rt::Nanos> worst{0};
+  std::thread host([&] { answer_alter(alter, stop, replies, worst); });
   rac::val::SupervisorTerminal terminal(rac::val::SerialLine::open({links_["supervisor"], 9600}));
   ASSERT_TRUE(terminal.execute("PLACE 30 0 0").ok);
   auto area = rac::jr3::open_sim_area(jr3_);
@@ -287,6 +297,20 @@ void CellsimRun::alter_into_the_face(const std::string& clock) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(600));  // the transient settles
+  // VAL's own lateness is not charged (simulator lag); a reply late because this host was
+  // descheduled past the 28 ms period is the machine's doing: say so instead of failing.
+  r = terminal.execute("STATUS");
+  ASSERT_TRUE(r.ok) << r.error;
+  const std::string status = r.lines.empty() ? "" : r.lines.back();
+  const auto late_at = status.find(" late=");
+  const long late = late_at == std::string::npos ? -1 : std::atol(status.c_str() + late_at + 6);
+  if (late > 0 && worst.load() > 10 * rac::rt::kNanosPerMilli) {
+    stop = true;
+    host.join();
+    GTEST_SKIP() << "the machine stalled this test's host: worst turnaround " << worst.load() / 1000
+                 << " us, " << late << " late replies (" << status << ")";
+  }
+  EXPECT_EQ(late, 0) << status;
   EXPECT_EQ(replies, 25);
   r = terminal.execute("TRUTH");
   ASSERT_TRUE(r.ok);

@@ -12,3 +12,9 @@ rac_add_gtest(rac_test_val_faults
   SOURCES test_alter_faults.cpp alter_link_fixture.cpp
   LIBS rac_cell rac_valsim LABELS fault TIMEOUT 60)
 add_dependencies(rac_test_val_faults valsim)
+# The simulated VAL as a fair witness on the real clock (simulator lag, transport delay, host
+# lateness told apart) and its patience on the simulated clock. `fault`: real deadlines, run
+# one at a time.
+rac_add_gtest(rac_test_val_witness
+  SOURCES test_val_fair_witness.cpp
+  LIBS rac_valsim LABELS fault TIMEOUT 60)

@@ -40,6 +40,22 @@ void AlterLinkTest::supervise(const std::string& command) {
   ASSERT_TRUE(r.ok) << command << ": " << r.text();
 }
 
+std::string AlterLinkTest::machine_delay_beyond(long staged_late) {
+  const long late = valsim_->status_value("late");
+  if (late <= staged_late) return "";
+  char buf[300];
+  std::snprintf(buf, sizeof buf,
+                "the machine delayed a reply: VAL saw %ld late (%ld staged); host turnaround max "
+                "%.0f us over %llu replies (%llu past its budget); beyond the wire at VAL up to "
+                "%lld us; VAL's own lag (not charged) up to %lld us",
+                late, staged_late, sched_->monitor().used().summary().max_us,
+                static_cast<unsigned long long>(sched_->monitor().used().summary().count),
+                static_cast<unsigned long long>(sched_->monitor().missed()),
+                valsim_->status_value("late_delay_max_us"),
+                valsim_->status_value("sim_lag_max_us"));
+  return buf;
+}
+
 void AlterLinkTest::drain() {
   while (auto e = events_.try_pop()) seen_events_.push_back(*e);
   while (auto c = completions_.try_pop()) seen_completions_.push_back(*c);

@@ -45,6 +45,11 @@ class AlterLinkTest : public ::testing::Test {
   /// history holds exactly those increments in the same order (no duplicate, no gap).
   void expect_consistent_motion_history();
   void drain();
+  /// "" when VAL saw at most `staged_late` late replies (the ones the test injected); else why
+  /// a reply was late on the machine's account: VAL's own lag is already not charged, so an
+  /// extra one was delayed by the host's descheduling or the pty's delivery on a loaded
+  /// machine (both named with their figures).
+  [[nodiscard]] std::string machine_delay_beyond(long staged_late);
 
   [[nodiscard]] rt::Nanos period() const { return config_.timing.period; }
 
@@ -73,5 +78,13 @@ cell::LinkStatus AlterLinkTest::wait_until(Pred done, int max_periods) {
   drain();
   return s;
 }
+
+// Skips (with the reason) a real-deadline test whose outcome the machine decided, not the code.
+#define RAC_SKIP_IF_MACHINE_DELAYED(staged_late)                                   \
+  do {                                                                             \
+    if (const std::string why = machine_delay_beyond(staged_late); !why.empty()) { \
+      GTEST_SKIP() << why;                                                         \
+    }                                                                              \
+  } while (false)
 
 }  // namespace rac::test

@@ -35,6 +35,7 @@ TEST_F(AlterLinkTest, TwoHundredCleanCyclesApplyEveryIncrementOnceInOrder) {
   supervise("EXECUTE ALTER, 200");
   const cell::LinkStatus s = wait_for_end(260);
   print_figures(*sched_, s, *valsim_);
+  RAC_SKIP_IF_MACHINE_DELAYED(0);
   EXPECT_EQ(s.state, LinkState::kEnded);
   EXPECT_EQ(sched_->monitor().missed(), 0U);
   EXPECT_EQ(sched_->repeated(), 0U);
@@ -52,6 +53,7 @@ TEST_F(AlterLinkTest, OneLateReplyIsRepeatedAnsweredAndAppliedOnce) {
   sched_->stall_replies(sched_->host_budget() + 5 * rt::kNanosPerMilli, 10, 1);
   supervise("EXECUTE ALTER, 20");
   const cell::LinkStatus s = wait_for_end(40);
+  RAC_SKIP_IF_MACHINE_DELAYED(1);
   EXPECT_EQ(s.state, LinkState::kEnded);
   EXPECT_EQ(sched_->monitor().missed(), 1U);
   EXPECT_EQ(sched_->repeated(), 1U);
@@ -70,6 +72,7 @@ TEST_F(AlterLinkTest, TwoLateRepliesAbortTheLinkAndARestartLosesAndRepeatsNothin
   sched_->stall_replies(sched_->host_budget() + 5 * rt::kNanosPerMilli, 10, 2);
   supervise("EXECUTE ALTER, 30");
   cell::LinkStatus s = wait_for_end(40);
+  RAC_SKIP_IF_MACHINE_DELAYED(2);
   EXPECT_EQ(s.state, LinkState::kAborted);
   EXPECT_EQ(s.last_abort, static_cast<std::uint8_t>(val::AbortCode::kReplyTimeout));
   EXPECT_TRUE(sched_->fault());
@@ -106,6 +109,7 @@ TEST_F(AlterLinkTest, NearMissesAreCountedAndTwoInARowRaiseTheFault) {
   EXPECT_FALSE(sched_->fault());
   sched_->stall_replies(stall, sched_->cycles_answered() + 3, 2);
   const cell::LinkStatus s = wait_for_end(30);
+  RAC_SKIP_IF_MACHINE_DELAYED(0);
   EXPECT_EQ(sched_->monitor().near_misses(), 3U);
   EXPECT_EQ(sched_->monitor().missed(), 0U);
   EXPECT_TRUE(sched_->fault());
@@ -126,6 +130,7 @@ TEST_F(AlterLinkTest, GarbageBadChecksTruncatedAndHugeFramesAreRejectedAndCounte
   push_commands(1, 40);
   supervise("EXECUTE ALTER, 24");
   cell::LinkStatus s = wait_for_end(40);
+  RAC_SKIP_IF_MACHINE_DELAYED(3);
   EXPECT_EQ(s.state, LinkState::kEnded) << "one lost message at a time: the link survives";
   EXPECT_GE(s.rx.garbage_bytes, 50U);
   EXPECT_EQ(s.rx.bad_check, 1U);

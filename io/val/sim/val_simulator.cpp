@@ -144,9 +144,17 @@ void ValSimulator::send_message(const Message& m) {
 bool ValSimulator::handshake(AlterMode mode) {
   decoder_.reset();
   send_message(AlterStart{mode});
-  const rt::Nanos end = rt::real_clock().now() + config_.ack_timeout;
+  // Real time: VAL's own rule (no acknowledgement in time ends the program). Lock-step: no
+  // real-time wait decides anything; the acknowledgement is awaited while the host lives.
+  const bool lockstep = mode_ == TimingMode::kLockStep;
+  rt::Nanos end =
+      rt::real_clock().now() + (lockstep ? config_.lockstep_liveness_poll : config_.ack_timeout);
   std::array<std::uint8_t, 256> buf{};
-  while (rt::real_clock().now() < end) {
+  for (;;) {
+    if (rt::real_clock().now() >= end) {
+      if (!lockstep || !peer_alive_()) break;
+      end = rt::real_clock().now() + config_.lockstep_liveness_poll;
+    }
     const IoResult got = alter_.read_some(buf, end - rt::real_clock().now());
     if (got.status == IoStatus::kClosed) return false;
     if (got.status != IoStatus::kOk) continue;
@@ -192,6 +200,7 @@ void ValSimulator::feed_alter_bytes(std::span<const std::uint8_t> bytes, rt::Nan
       *reply = *r;
       *arrival =
           mode_ == TimingMode::kRealTime ? last_arrival_ : static_cast<rt::Nanos>(frame_bytes);
+      reply_frame_bytes_seen_ = frame_bytes;
       continue;
     }
     ++stats_.stale_replies;
@@ -262,15 +271,28 @@ void ValSimulator::send_request(rt::Nanos t0) {
 bool ValSimulator::await_reply(rt::Nanos t0, rt::Nanos deadline, PathReply& reply) {
   const bool lockstep = mode_ == TimingMode::kLockStep;
   const rt::Nanos sent_real = rt::real_clock().now();
-  const rt::Nanos wait_end = lockstep ? sent_real + config_.lockstep_reply_timeout : deadline;
+  rt::Nanos wait_end = lockstep ? sent_real + config_.lockstep_liveness_poll : deadline;
   rt::Nanos arrival = -1;
   reply_frame_bytes_ = decoder_.in_frame() ? reply_frame_bytes_ : 0;
   std::array<std::uint8_t, 512> buf{};
-  while (active_ && arrival < 0 && rt::real_clock().now() < wait_end) {
+  if (!lockstep && !run_delay_) run_delay_.emplace();  // on the thread that runs the cycles
+  reply_lag_ = 0;
+  for (;;) {
+    if (!active_ || arrival >= 0) break;
+    if (rt::real_clock().now() >= wait_end) {
+      // Lock-step: a host slow in real time is waited for; only a host that is gone is not.
+      if (!lockstep || !peer_alive_()) break;
+      wait_end = rt::real_clock().now() + config_.lockstep_liveness_poll;
+    }
+    const rt::Nanos delay_before = lockstep ? 0 : run_delay_->read();
     if (!poll_until(wait_end, true)) continue;
     const IoResult got = alter_.read_some(buf, 0);
+    // How long VAL waited for a CPU after the bytes woke it: its own lateness, not the host's.
+    const rt::Nanos own_lag =
+        lockstep ? 0 : std::max<rt::Nanos>(0, run_delay_->read() - delay_before);
     if (got.status == IoStatus::kOk) {
-      feed_alter_bytes({buf.data(), got.bytes}, rt::real_clock().now(), &reply, &arrival);
+      reply_lag_ = own_lag;
+      feed_alter_bytes({buf.data(), got.bytes}, rt::real_clock().now() - own_lag, &reply, &arrival);
     }
   }
   timing_.request_written = sent_real - (lockstep ? sent_real : t0);
@@ -279,7 +301,14 @@ bool ValSimulator::await_reply(rt::Nanos t0, rt::Nanos deadline, PathReply& repl
   timing_.reply_read = lockstep ? rt::real_clock().now() - sent_real : clock_.now() - t0;
   if (!lockstep) {
     timing_.reply_arrival = arrival - t0;
-    return arrival <= deadline;
+    timing_.own_lag = reply_lag_;
+    timing_.beyond_wire =
+        arrival - request_done_ - config_.alter.wire_time(reply_frame_bytes_seen_);
+    stats_.sim_lag_max = std::max(stats_.sim_lag_max, reply_lag_);
+    const bool on_time = arrival <= deadline;
+    if (on_time && arrival + reply_lag_ > deadline) ++stats_.sim_lag;
+    if (!on_time) stats_.late_delay_max = std::max(stats_.late_delay_max, timing_.beyond_wire);
+    return on_time;
   }
   // Lock-step: simulated arrival = t0 + W(request) + W(reply). The host's real turnaround is
   // not charged: on a loaded machine pty delivery alone can take tens of milliseconds, and a
@@ -383,14 +412,15 @@ CycleResult ValSimulator::end_session(std::optional<AbortCode> abort) {
 }
 
 std::string ValSimulator::status_line() const {
-  char buf[512];
+  char buf[768];
   const FrameStats& rx = stats_.rx;
   std::snprintf(
       buf, sizeof buf,
       "STATUS state=%s cycle=%llu sessions=%llu cycles=%llu requests=%llu repeats=%llu "
       "applied=%llu late=%llu aborts=%llu noalters=%llu stale=%llu bad_messages=%llu "
       "rx_frames=%llu rx_garbage=%llu rx_bad_check=%llu rx_bad_escape=%llu "
-      "rx_oversize=%llu rx_truncated=%llu late_starts=%llu last_abort=%d",
+      "rx_oversize=%llu rx_truncated=%llu late_starts=%llu sim_lag=%llu sim_lag_max_us=%lld "
+      "late_delay_max_us=%lld last_abort=%d",
       active_ ? "alter" : "idle", static_cast<unsigned long long>(cycle_),
       static_cast<unsigned long long>(stats_.sessions),
       static_cast<unsigned long long>(stats_.cycles),
@@ -405,6 +435,9 @@ std::string ValSimulator::status_line() const {
       static_cast<unsigned long long>(rx.bad_check), static_cast<unsigned long long>(rx.bad_escape),
       static_cast<unsigned long long>(rx.oversize), static_cast<unsigned long long>(rx.truncated),
       static_cast<unsigned long long>(stats_.late_starts),
+      static_cast<unsigned long long>(stats_.sim_lag),
+      static_cast<long long>(stats_.sim_lag_max / 1000),
+      static_cast<long long>(stats_.late_delay_max / 1000),
       stats_.last_abort ? static_cast<int>(*stats_.last_abort) : 0);
   return buf;
 }

@@ -13,14 +13,21 @@
 //  - kRealTime (valsim's own loop): run_cycle() sleeps on the real clock until the cycle
 //    start t0, writes the request byte by byte as each would arrive at `baud` (10 bits per
 //    byte), and times the reply with the same wire model: byte i of the reply arrives at
-//    max(read time, arrival of byte i-1) + byte time.
+//    max(read time, arrival of byte i-1) + byte time. The read time is when the reply woke
+//    VAL: the time VAL's thread then waited for a CPU (its run delay, rt/core/run_delay.hpp)
+//    is VAL's own lateness, counted as simulator lag (ValStats::sim_lag), never charged to
+//    the host. A reply late even so is logged with its delay beyond the wire time (the host's
+//    turnaround plus the transport's delivery; the host reports its own turnaround).
 //  - kLockStep (embedded in the simulated cell, which owns a SimClock): the caller calls
 //    run_cycle() at each ALTER cycle start; t0 = clock.now(). The request is written at once;
-//    the reply is awaited in real time for at most lockstep_reply_timeout; its simulated
-//    arrival is t0 + W(request) + W(reply): the host's real turnaround is not charged, so a
-//    simulated campaign does not depend on the machine's load (deadline faults are tested on
-//    the real clock). A reply that never comes within the timeout is still late. The caller
-//    then advances simulated time to the next cycle start.
+//    the reply is awaited in real time for as long as the host lives (the peer-alive check,
+//    set_peer_alive(), every lockstep_liveness_poll): a host that is slow in real time is
+//    waited for, one that is gone is not. Its simulated arrival is t0 + W(request) +
+//    W(reply): the host's real turnaround is not charged, so a simulated campaign does not
+//    depend on the machine's load (deadline faults are tested on the real clock). The ALTER
+//    handshake likewise waits for the acknowledgement while the host lives (ack_timeout is
+//    real-time VAL's rule only). The caller then advances simulated time to the next cycle
+//    start.
 //
 // Thread rule: one thread drives a ValSimulator (not thread safe). Not a real-time component
 // of the host: it may allocate (replies, history); its timing-critical path (pacing the
@@ -41,15 +48,17 @@
 #include "io/val/sim/arm_model.hpp"
 #include "io/val/sim/fault_plan.hpp"
 #include "rt/core/clock.hpp"
+#include "rt/core/run_delay.hpp"
 
 namespace rac::val {
 
 enum class TimingMode : std::uint8_t { kRealTime, kLockStep };
 
 struct ValSimConfig {
-  LinkTiming alter;                                        // period [ns], baud (0: no wire time)
-  rt::Nanos ack_timeout = 500 * rt::kNanosPerMilli;        // ALTER handshake [ns, real time]
-  rt::Nanos lockstep_reply_timeout = rt::kNanosPerSecond;  // kLockStep only [ns, real time]
+  LinkTiming alter;                                  // period [ns], baud (0: no wire time)
+  rt::Nanos ack_timeout = 500 * rt::kNanosPerMilli;  // ALTER handshake, kRealTime [ns]
+  rt::Nanos lockstep_liveness_poll = 100 * rt::kNanosPerMilli;  // kLockStep: how often a wait
+                                                                // asks whether the host lives
   double max_linear_step = 10.0;  // VAL's limit per reply [mm]; beyond: abort "value out of range"
   double max_angle_step = 5.0;    // [deg]
   Pose home;                      // the default arm's start pose
@@ -70,7 +79,13 @@ struct ValStats {
   std::uint64_t bad_messages = 0;   // frames whose data failed parse_message
   std::uint64_t host_exceptions = 0;
   std::uint64_t late_starts = 0;  // cycles the simulator began > period/10 late (its own lag)
-  FrameStats rx;                  // the decoder of host -> VAL bytes
+  // Fair witness (kRealTime): a reply that was ready while VAL's own thread waited for a CPU
+  // is timed from when it woke VAL, not from when VAL got round to reading it.
+  std::uint64_t sim_lag = 0;     // cycles on time only because VAL's own lateness was not charged
+  rt::Nanos sim_lag_max = 0;     // VAL's largest wake-up lateness on a reply [ns]
+  rt::Nanos late_delay_max = 0;  // a late reply's largest delay beyond wire time [ns]:
+                                 // the host's turnaround plus the transport's delivery
+  FrameStats rx;                 // the decoder of host -> VAL bytes
   std::optional<AbortCode> last_abort;
 };
 
@@ -80,6 +95,8 @@ struct CycleTiming {
   rt::Nanos reply_read = -1;       // the reply's last byte read
   rt::Nanos reply_arrival = -1;    // the reply's modelled arrival at VAL
   rt::Nanos deadline = -1;
+  rt::Nanos own_lag = 0;       // VAL's own wake-up lateness on the reply (not charged) [ns]
+  rt::Nanos beyond_wire = -1;  // reply arrival - request end - reply wire time [ns]
 };
 
 /// One applied reply, in order (the motion history tests check for duplicates and gaps).
@@ -121,6 +138,9 @@ class ValSimulator {
   /// Replaces the arm (not owned; must outlive the simulator). nullptr restores the default.
   void set_arm(ArmModel* arm) noexcept;
   void set_command_hook(CommandHook hook) { hook_ = std::move(hook); }
+  /// kLockStep: whether the host is still there (cellsim: its parent process). Waits for the
+  /// host's reply or acknowledgement end only when it returns false. Default: always alive.
+  void set_peer_alive(std::function<bool()> alive) { peer_alive_ = std::move(alive); }
   /// A control input (valsim's stdin): its lines run like supervisor commands; replies go to
   /// `out_fd`. -1 disables.
   void set_control(int in_fd, int out_fd) noexcept;
@@ -177,6 +197,7 @@ class ValSimulator {
   PoseIntegrator default_arm_;
   ArmModel* arm_;
   CommandHook hook_;
+  std::function<bool()> peer_alive_ = [] { return true; };
   FaultPlan faults_;
   FrameDecoder decoder_;
   ValStats stats_;
@@ -201,10 +222,13 @@ class ValSimulator {
   bool last_bad_ = false;
   Increment last_offset_;  // non-cumulative: the offset applied last
   rt::Nanos next_t0_ = 0;
-  rt::Nanos last_arrival_ = 0;         // wire model: arrival of the last host byte [clock ns]
-  std::size_t reply_frame_bytes_ = 0;  // bytes of the frame being received
+  rt::Nanos last_arrival_ = 0;              // wire model: arrival of the last host byte [clock ns]
+  std::size_t reply_frame_bytes_ = 0;       // bytes of the frame being received
+  std::size_t reply_frame_bytes_seen_ = 0;  // bytes of the last accepted reply frame
   CycleTiming timing_;
-  rt::Nanos request_done_ = 0;  // clock time the request's last byte was written
+  std::optional<rt::RunDelayProbe> run_delay_;  // of the thread that drives cycles (kRealTime)
+  rt::Nanos reply_lag_ = 0;                     // own lateness on the read that completed a reply
+  rt::Nanos request_done_ = 0;                  // clock time the request's last byte was written
   std::size_t last_request_bytes_ = kNominalRequestFrame;
   std::uint64_t junk_seed_ = 0x2545F4914F6CDD1DULL;
 };

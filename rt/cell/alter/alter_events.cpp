@@ -57,7 +57,13 @@ std::string describe(const LinkEvent& e) {
                     "deadline fault: two near-misses or late replies in a row; safe state");
       break;
     case LinkEventKind::kRepeated:
-      std::snprintf(buf, sizeof buf, "VAL repeated request seq %u (it saw a late reply)", e.code);
+      // The host's part of the late cycle: a turnaround far inside the budget means the reply
+      // was late in the transport (or at the simulator, whose log says which).
+      std::snprintf(
+          buf, sizeof buf,
+          "VAL repeated request seq %u (it saw a late reply; the host's turnaround for it "
+          "was %.3f ms)",
+          e.code, rt::to_millis(e.value));
       break;
     case LinkEventKind::kClamped:
       std::snprintf(buf, sizeof buf, "command clamped to the per-cycle limits in request %llu",

@@ -185,7 +185,7 @@ void AlterScheduler::handle_request(const val::PathRequest& m, std::size_t reque
   if (m.repeated) {
     repeated_.fetch_add(1, std::memory_order_relaxed);
     ++status_.repeated;
-    emit(LinkEventKind::kRepeated, t_read, request_counter_, m.seq);
+    emit(LinkEventKind::kRepeated, t_read, request_counter_, m.seq, last_turnaround_);
   }
   if (!(have_reply_ && m.seq == reply_seq_)) {
     ++request_counter_;
@@ -308,6 +308,7 @@ void AlterScheduler::send_reply(std::size_t request_bytes, rt::Nanos t_read) noe
   const rt::Nanos done = clock_.now();
   const val::IoResult w = line_->write_all({out.data(), reply_size_}, config_.timing.period);
   answered_.store(cycle, std::memory_order_release);
+  last_turnaround_ = done - t_read;
   ++status_.requests;
   if (w.status == IoStatus::kClosed || w.status == IoStatus::kError)
     return;  // next read reports it

@@ -170,6 +170,7 @@ class AlterScheduler {
   std::atomic<bool> external_safe_{false};
   std::atomic<bool> fault_{false};
   std::atomic<std::uint64_t> answered_{0};
+  rt::Nanos last_turnaround_ = 0;  // the last reply's turnaround (ALTER thread) [ns]
   std::atomic<std::uint64_t> repeated_{0};
   std::atomic<std::uint64_t> aborts_{0};
   std::atomic<bool> stop_{false};

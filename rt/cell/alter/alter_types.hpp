@@ -85,7 +85,8 @@ struct LinkEvent {
   rt::Nanos time = 0;             // clock time [ns]
   std::uint64_t request_seq = 0;  // the request concerned, 0 = none
   std::uint32_t code = 0;         // see LinkEventKind
-  rt::Nanos value = 0;            // turnaround [ns] for kNearMiss / kLate
+  rt::Nanos value = 0;            // turnaround [ns] for kNearMiss / kLate / kRepeated (the
+                                  // host's turnaround of the reply VAL saw late)
 };
 
 /// Host-side fault injection: stall (or corrupt) the reply on chosen cycles. Cycles are the

@@ -4,6 +4,16 @@
 
 namespace rac::cell {
 
+std::vector<std::string> simulator_placement(const ThreadsConfig& t) {
+  // Just below the loop each simulated device feeds, on that loop's CPU: a stall of the CPU
+  // then stops the device and its reader together, as it never could on real hardware.
+  const auto below = [](int priority) {
+    return std::to_string(priority > 1 ? priority - 1 : priority);
+  };
+  return {"--dsp-cpu", std::to_string(t.sampler_cpu), "--dsp-priority", below(t.sampler_priority),
+          "--val-cpu", std::to_string(t.alter_cpu),   "--val-priority", below(t.alter_priority)};
+}
+
 SimulatedCell::SimulatedCell(const SimulatedCellOptions& o, const RacConfig& config)
     : config_(config) {
   std::vector<std::string> args{"--config-dir", o.config_dir.string(),
@@ -20,6 +30,9 @@ SimulatedCell::SimulatedCell(const SimulatedCellOptions& o, const RacConfig& con
     // ready: the time our own start-up takes must not shift the campaign (run_campaign).
     args.push_back("--hold-until-joined");
   }
+  if (o.clock == "real") {
+    for (const auto& a : simulator_placement(config.threads)) args.push_back(a);
+  }
   process_ = std::make_unique<CellsimProcess>(own_bin_dir(), args, o.log_file);
   if (o.clock == "sim") sim_clock_.emplace(rt::SimClock::open(process_->link("clock")));
   jr3_ = jr3::open_sim_area(process_->link("jr3"));
@@ -27,9 +40,12 @@ SimulatedCell::SimulatedCell(const SimulatedCellOptions& o, const RacConfig& con
 
 CellLinks SimulatedCell::take_links() {
   rt::Clock* clock = sim_clock_ ? static_cast<rt::Clock*>(&*sim_clock_) : &rt::real_clock();
-  return CellLinks{
-      clock, jr3_.area, val::SerialLine::open({process_->link("alter"), config_.alter.baud}),
-      val::SerialLine::open({process_->link("supervisor"), config_.supervisor.baud}), true};
+  return CellLinks{clock,
+                   jr3_.area,
+                   val::SerialLine::open({process_->link("alter"), config_.alter.baud}),
+                   val::SerialLine::open({process_->link("supervisor"), config_.supervisor.baud}),
+                   true,
+                   process_->pid()};
 }
 
 }  // namespace rac::cell

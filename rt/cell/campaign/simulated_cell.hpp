@@ -5,6 +5,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "io/jr3/mapping.hpp"
 #include "rt/cell/campaign/cellsim_process.hpp"
@@ -21,6 +22,11 @@ struct SimulatedCellOptions {
   std::string clock = "sim";  // sim | real
   std::filesystem::path log_file;
 };
+
+/// cellsim's thread placement on the real clock: the DSP thread on the sampler's CPU just
+/// below its priority, VAL's thread on the ALTER thread's CPU just below it
+/// (io/sim/cell_process.hpp).
+std::vector<std::string> simulator_placement(const ThreadsConfig& threads);
 
 class SimulatedCell {
  public:

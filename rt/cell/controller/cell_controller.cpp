@@ -10,6 +10,7 @@
 #include "rt/cell/insertion/insertion_procedure.hpp"
 #include "rt/core/realtime_thread.hpp"
 #include "rt/core/sim_clock.hpp"
+#include "rt/core/thread_placement.hpp"
 
 namespace rac::cell {
 namespace {
@@ -39,6 +40,7 @@ CaptureConfig capture_config(const SensorConfig& s, double rate_hz) {
   c.window = static_cast<std::size_t>(std::max(2.0, std::round(s.window_s * rate_hz)));
   c.adaptive = s.adaptive_settle;
   c.steady_spread = s.steady_spread_lb;
+  c.window_time = static_cast<rt::Nanos>(static_cast<double>(c.window) * 1e9 / rate_hz);
   c.validate();
   return c;
 }
@@ -63,13 +65,20 @@ std::string event_text(const LinkEvent& e) {
 std::string val_fault(const InjectSpec& spec, std::uint64_t cycles_ahead) {
   const std::string at = "@+" + std::to_string(cycles_ahead);
   switch (spec.kind) {
-    case FaultKind::kAlterSqueeze: return "squeeze" + at + ":" + std::to_string(*spec.millis);
-    case FaultKind::kFrameCorrupt: return "badcheck" + at;
-    case FaultKind::kGarbage: return "garbage" + at + ":64";
-    case FaultKind::kDropRequest: return "drop" + at;
-    case FaultKind::kLineBreak: return "break" + at;
-    case FaultKind::kValSilent: return "silent" + at;
-    default: return "";
+    case FaultKind::kAlterSqueeze:
+      return "squeeze" + at + ":" + std::to_string(*spec.millis);
+    case FaultKind::kFrameCorrupt:
+      return "badcheck" + at;
+    case FaultKind::kGarbage:
+      return "garbage" + at + ":64";
+    case FaultKind::kDropRequest:
+      return "drop" + at;
+    case FaultKind::kLineBreak:
+      return "break" + at;
+    case FaultKind::kValSilent:
+      return "silent" + at;
+    default:
+      return "";
   }
 }
 
@@ -104,6 +113,10 @@ bool needs_simulator(FaultKind kind) {
   return kind != FaultKind::kAlterStall && kind != FaultKind::kNncStall;
 }
 
+// What the NNC needs, on the real clock, from the end of a capture to its next command on
+// the ALTER channel (predict p99 is well under 1 ms; the rest is wake-up slack).
+constexpr rt::Nanos kCommandMargin = 3 * rt::kNanosPerMilli;
+
 // How long reset() lets a fault's condition go away (a thawing DSP, a filter decaying from
 // a saturated channel) before it judges each cause.
 constexpr rt::Nanos kResetSettle = rt::kNanosPerSecond;
@@ -122,7 +135,8 @@ CellController::CellController(const RacConfig& config, CellProfile profile,
       out_dir_(std::move(out_dir)),
       clock_(*links_.clock),
       sampler_(links_.jr3, sampler_config(config.sensor, sampler_rate(config.sensor, clock_))),
-      capture_(sampler_, clock_, capture_config(config.sensor, sampler_rate(config.sensor, clock_))),
+      capture_(sampler_, clock_,
+               capture_config(config.sensor, sampler_rate(config.sensor, clock_))),
       pending_insertion_(config.insertion) {
   std::filesystem::create_directories(out_dir_);
   alter_ = std::make_unique<AlterScheduler>(alter_config(config.alter, config.alter.baud),
@@ -134,10 +148,17 @@ CellController::CellController(const RacConfig& config, CellProfile profile,
       std::move(links_.supervisor), rt::from_seconds(config.supervisor.timeout_s));
   nnc::FtScaling scaling = kb.scaling();
   nnc_ = std::make_unique<nnc::NncController>(profile_.learning, scaling, kb);
-  sensor_port_ = std::make_unique<SamplerSensorPort>(sampler_, *sampler_thread_, capture_, safety_, clock_);
-  motion_port_ = std::make_unique<AlterMotionPort>(
-      commands_, completions_, link_status_, safety_, clock_,
-      10 * rt::from_millis(config.alter.period_ms));
+  // The NNC's work between a capture and its command takes real time on the real clock only
+  // (on the simulated clock the worker is a lock-step participant: it takes none).
+  const rt::Nanos grid_margin = clock_.kind() == rt::ClockKind::kSim ? 0 : kCommandMargin;
+  sensor_port_ = std::make_unique<SamplerSensorPort>(
+      sampler_, *sampler_thread_, capture_, safety_, clock_, [this, grid_margin] {
+        return RequestGrid{motion_port_->status().last_request_at,
+                           rt::from_millis(config_.alter.period_ms), grid_margin};
+      });
+  motion_port_ =
+      std::make_unique<AlterMotionPort>(commands_, completions_, link_status_, safety_, clock_,
+                                        10 * rt::from_millis(config.alter.period_ms));
 }
 
 CellController::~CellController() { stop(); }
@@ -154,7 +175,8 @@ std::string CellController::get_param(const std::string& name) const {
 std::string CellController::set_param(const std::string& name, double value) {
   std::lock_guard lock(params_mutex_);
   if (name == "max_steps") {
-    if (value < 1 || value > 100000 || value != static_cast<int>(value)) return "max_steps must be a whole number 1..100000";
+    if (value < 1 || value > 100000 || value != static_cast<int>(value))
+      return "max_steps must be a whole number 1..100000";
     pending_insertion_.max_steps = static_cast<int>(value);
     return "";
   }
@@ -220,29 +242,49 @@ std::vector<std::string> CellController::faults() const {
 }
 
 void CellController::drain_loop() {
-  // A latched cause trips again every sampler cycle until the operator's reset: log each
-  // activation once (a new activation has a new first trip time), not every trip.
-  std::array<std::optional<rt::Nanos>, kSafetyCauseCount> logged{};
   while (!drain_stop_.load(std::memory_order_acquire)) {
     while (sampler_.telemetry().try_pop()) ++telemetry_samples_;
     while (auto e = link_events_.try_pop()) {
       if (e->kind != LinkEventKind::kClamped) log_event(event_text(*e));
     }
-    const auto snap = safety_.snapshot();
-    for (std::size_t i = 0; i < snap.size(); ++i) {
-      if (!snap[i].active) {
-        logged[i].reset();
-        continue;
-      }
-      if (snap[i].first_time == 0 || logged[i] == snap[i].first_time) continue;
-      logged[i] = snap[i].first_time;
-      char buf[160];
-      std::snprintf(buf, sizeof buf, "t=%.3f safety %s value=%.3f: safe state (zero increments, NNC paused)",
-                    rt::to_seconds(snap[i].first_time), std::string(to_string(snap[i].cause)).c_str(),
-                    snap[i].value);
-      log_event(buf);
-    }
+    log_safety_trips();
     std::this_thread::sleep_for(std::chrono::milliseconds(2));  // not RT: plain sleep
+  }
+}
+
+void CellController::log_safety_trips() {
+  // A latched cause trips again every sampler cycle until the operator's reset: log each
+  // activation once (a new activation has a new first trip time), not every trip. Called by
+  // the drain and at the end of every insertion, so no trip is missing from its report.
+  std::lock_guard lock(trips_mutex_);
+  const auto snap = safety_.snapshot();
+  for (std::size_t i = 0; i < snap.size(); ++i) {
+    if (!snap[i].active) {
+      trips_logged_[i].reset();
+      continue;
+    }
+    if (snap[i].first_time == 0 || trips_logged_[i] == snap[i].first_time) continue;
+    trips_logged_[i] = snap[i].first_time;
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "t=%.3f safety %s ", rt::to_seconds(snap[i].first_time),
+                  std::string(to_string(snap[i].cause)).c_str());
+    std::string what;
+    if (snap[i].cause == SafetyCause::kSensorFault) {
+      // The value is the sampler's flags word: in words, and whether we caused it.
+      const auto flags = static_cast<std::uint32_t>(snap[i].value);
+      char hex[24];
+      std::snprintf(hex, sizeof hex, "flags=0x%x (", flags);
+      const std::uint64_t fired = sensor_faults_fired_.load();
+      what = hex + describe_sample_flags(flags) + "), " +
+             (fired > sensor_faults_seen_ ? "injected (" + last_sensor_fault_ + ")"
+                                          : std::string("not injected"));
+      sensor_faults_seen_ = fired;
+    } else {
+      char v[48];
+      std::snprintf(v, sizeof v, "value=%.3f", snap[i].value);
+      what = v;
+    }
+    log_event(buf + what + ": safe state (zero increments, NNC paused)");
   }
 }
 
@@ -258,7 +300,8 @@ bool CellController::start_alter_session(const InsertionPlan& plan) {
       current_parts_ = plan.parts;
     }
     char place[96];
-    std::snprintf(place, sizeof place, "PLACE %.4f %.4f %.4f", plan.offset[0], plan.offset[1], plan.offset[2]);
+    std::snprintf(place, sizeof place, "PLACE %.4f %.4f %.4f", plan.offset[0], plan.offset[1],
+                  plan.offset[2]);
     const auto r = supervisor(place);
     if (!r.ok) throw CampaignError(std::string("cellsim refused ") + place + ": " + r.error);
   }
@@ -314,8 +357,9 @@ void CellController::log_link_counters() {
 
 bool CellController::save_ekb(const nnc::KnowledgeBase& kb) {
   try {
-    nnc::save_knowledge_base(kb, out_dir_ / config_.nnc.ekb_file,
-                             "EKB saved by rac after an accepted pattern (profile " + profile_.name + ")");
+    nnc::save_knowledge_base(
+        kb, out_dir_ / config_.nnc.ekb_file,
+        "EKB saved by rac after an accepted pattern (profile " + profile_.name + ")");
     return true;
   } catch (const std::exception& e) {
     log_event(std::string("knowledge base not saved: ") + e.what());
@@ -395,6 +439,13 @@ void CellController::fire_fault(const InjectSpec& spec) {
     log_event("inject " + spec.text + ": not available on these links (needs the simulated cell)");
     return;
   }
+  if (val.empty() && spec.kind != FaultKind::kDrift) {
+    {
+      std::lock_guard lock(trips_mutex_);
+      last_sensor_fault_ = command;
+    }
+    sensor_faults_fired_.fetch_add(1);  // before it can trip: the trip's log line says injected
+  }
   const auto r = supervisor_outside_lockstep(command);
   if (!val.empty()) session_val_faults_.push_back(spec);
   log_event("inject " + spec.text + " as " +
@@ -445,6 +496,10 @@ InsertionReport CellController::insert(const InsertionPlan& plan, int index) {
   // sees them against the last insertion's.
   for (const auto& spec : take_faults(index, std::nullopt)) fire_fault(spec);
   InsertionReport report = run_insertion(ctx, plan, index);  // not const: returned by move
+  log_safety_trips();  // the trip that ended it is in the log before the report is filled
+  if (auto settle = sensor_port_->take_settle_summary(); !settle.empty()) {
+    log_event("insertion " + std::to_string(index) + " " + settle);
+  }
   end_alter_session();
   discard_unsent_motion();
   insertions_run_.store(true, std::memory_order_release);
@@ -502,7 +557,8 @@ Safety::ResetResult CellController::reset() {
   const WrenchSample latest = settle_sensor_for_reset();
   return safety_.reset([&](SafetyCause c) {
     switch (c) {
-      case SafetyCause::kForceLimit: return !latest.has(sample_flag::kOverForceNow);
+      case SafetyCause::kForceLimit:
+        return !latest.has(sample_flag::kOverForceNow);
       case SafetyCause::kSensorFault:
         return !latest.has(sample_flag::kStale) && !latest.has(sample_flag::kDspError) &&
                !latest.has(sample_flag::kSaturated);
@@ -511,7 +567,8 @@ Safety::ResetResult CellController::reset() {
         return line_ok && !alter_->fault();
       case SafetyCause::kLinkLost:
         return line_ok;
-      default: return true;  // operator stop/e-stop and KB errors: the operator's reset clears them
+      default:
+        return true;  // operator stop/e-stop and KB errors: the operator's reset clears them
     }
   });
 }
@@ -527,6 +584,11 @@ void CellController::inject(const InjectSpec& spec) {
                           "is no earlier bias to compare with); use insertion=2 or later");
   }
   if (spec.kind == FaultKind::kAlterStall) {
+    if (clock_.kind() == rt::ClockKind::kSim) {
+      // The simulated VAL does not charge the host's turnaround on the simulated clock (a
+      // campaign there must not depend on the machine's load): a stall would never be late.
+      throw InjectSpecError(spec.text + ": needs the real clock (--clock real)");
+    }
     const auto now = alter_->cycles_answered();
     if (*spec.cycle <= now)
       throw InjectSpecError(spec.text + ": cycle " + std::to_string(*spec.cycle) + " has passed");
@@ -541,19 +603,23 @@ void CellController::inject(const InjectSpec& spec) {
 void CellController::load_knowledge_base(const std::filesystem::path& file) {
   const nnc::KnowledgeBase kb = nnc::load_knowledge_base(file, profile_.learning.kb_capacity);
   nnc_ = std::make_unique<nnc::NncController>(profile_.learning, kb.scaling(), kb);
- refresh_status();
-  log_event("knowledge base loaded: " + file.string() + " (" + std::to_string(kb.size()) + " pairs)");
+  refresh_status();
+  log_event("knowledge base loaded: " + file.string() + " (" + std::to_string(kb.size()) +
+            " pairs)");
 }
 
 void CellController::save_knowledge_base(const std::filesystem::path& file) const {
-  nnc::save_knowledge_base(nnc_->knowledge_base(), file, "saved by rac (profile " + profile_.name + ")");
+  nnc::save_knowledge_base(nnc_->knowledge_base(), file,
+                           "saved by rac (profile " + profile_.name + ")");
 }
 
 void CellController::teach(nnc::Motion motion) {
   const auto reading = sensor_port_->read_steady();
   if (!reading) throw std::runtime_error("no steady reading to teach (sensor fault or safe state)");
   nnc::KnowledgeBase kb = nnc_->knowledge_base();
-  if (kb.learnt_size() > 0) throw std::runtime_error("teach adds primitive pairs: drop the learnt ones first (learn start)");
+  if (kb.learnt_size() > 0)
+    throw std::runtime_error(
+        "teach adds primitive pairs: drop the learnt ones first (learn start)");
   kb.add_primitive(kb.scaling().scale(reading->wrench).values, motion);
   nnc_ = std::make_unique<nnc::NncController>(profile_.learning, kb.scaling(), kb);
   log_event("taught " + std::string(nnc::to_string(motion)));
@@ -589,7 +655,15 @@ std::string CellController::status_line() const {
   std::lock_guard lock(status_mutex_);
   return status_ + " safety=" + safety_.describe_active() +
          " alter_cycles=" + std::to_string(alter_->cycles_answered()) +
-         " repeated=" + std::to_string(alter_->repeated()) + " aborts=" + std::to_string(alter_->aborted());
+         " repeated=" + std::to_string(alter_->repeated()) +
+         " aborts=" + std::to_string(alter_->aborted()) + " " + threads_line();
+}
+
+std::string CellController::threads_line() const {
+  std::string out = "threads=" + rt::placement_tokens();
+  if (links_.simulator_pid > 0)
+    out += " simulator_threads=" + rt::placement_tokens(links_.simulator_pid);
+  return out;
 }
 
 std::string CellController::latency_line() const {

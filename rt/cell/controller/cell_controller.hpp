@@ -17,6 +17,9 @@
 //
 // Threads: construct, start(), stop(), insert() and reset() from one control thread (the
 // campaign runner or the console's job runner). status()/faults() from any thread.
+#include <sys/types.h>
+
+#include <array>
 #include <atomic>
 #include <filesystem>
 #include <functional>
@@ -54,7 +57,8 @@ struct CellLinks {
   jr3::DataArea jr3;
   val::SerialLine alter;
   val::SerialLine supervisor;
-  bool simulated = false;      // the supervisor line understands PARTS/PLACE/HOME
+  bool simulated = false;    // the supervisor line understands PARTS/PLACE/HOME
+  pid_t simulator_pid = -1;  // the simulated cell's process (its threads are shown in status)
 };
 
 /// The RT set-up every thread got (for status and reports).
@@ -121,6 +125,9 @@ class CellController {
   /// The latency summaries of the loops: sampler wake-up, ALTER turnaround and full cycle,
   /// NNC predict and retrain. Any thread.
   [[nodiscard]] std::string latency_line() const;
+  /// What each thread got (CPU, policy, priority; rt/core/thread_placement.hpp), rac's own and
+  /// the simulator's: "rac=name:cpu0/0:fifo80,... sim=cellsim-jr3:cpu0/0:fifo79,...". Any thread.
+  [[nodiscard]] std::string threads_line() const;
   /// The event log (safety trips and link events), oldest first.
   [[nodiscard]] std::vector<std::string> faults() const;
   /// Called (on the drain thread) for every new event line: the console's EVENT broadcast.
@@ -135,6 +142,7 @@ class CellController {
  private:
   void drain_loop();
   void log_event(const std::string& line);
+  void log_safety_trips();
   bool start_alter_session(const InsertionPlan& plan);
   void end_alter_session();
   void before_step(int insertion, int step);
@@ -175,21 +183,26 @@ class CellController {
   rt::LatencyHistogram retrain_time_;
   bool biased_before_ = false;
   std::string current_parts_;
-  std::mutex step_faults_mutex_;          // console thread adds, control thread fires
-  std::vector<InjectSpec> step_faults_;  // insertion/step-triggered faults, not yet fired
+  std::mutex step_faults_mutex_;                // console thread adds, control thread fires
+  std::vector<InjectSpec> step_faults_;         // insertion/step-triggered faults, not yet fired
   std::vector<InjectSpec> session_val_faults_;  // sent to VAL in this session (control thread)
   std::atomic<bool> insertions_run_{false};     // an insertion (and its bias) has run
   mutable std::mutex params_mutex_;
-  InsertionConfig pending_insertion_;    // set_param writes, insert() copies at its start
+  InsertionConfig pending_insertion_;  // set_param writes, insert() copies at its start
   mutable std::mutex status_mutex_;
-  std::string status_;                   // snapshot for status_line()
+  std::string status_;  // snapshot for status_line()
 
   std::thread drain_;
   std::atomic<bool> drain_stop_{false};
   mutable std::mutex events_mutex_;  // the drain thread and readers (never an RT thread)
   std::vector<std::string> events_;
   std::function<void(const std::string&)> event_sink_;
-  std::uint64_t telemetry_samples_ = 0;  // drain thread
+  std::mutex trips_mutex_;  // the drain and the control thread log safety trips
+  std::array<std::optional<rt::Nanos>, kSafetyCauseCount> trips_logged_{};
+  std::atomic<std::uint64_t> sensor_faults_fired_{0};  // injected sensor faults (control thread)
+  std::uint64_t sensor_faults_seen_ = 0;               // of them, attributed to a trip
+  std::string last_sensor_fault_;                      // the last one's command
+  std::uint64_t telemetry_samples_ = 0;                // drain thread
 };
 
 }  // namespace rac::cell

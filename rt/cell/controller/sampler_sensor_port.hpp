@@ -4,6 +4,10 @@
 // sampler thread saw while the arm moved and settled.
 //
 // Thread rule: the NNC worker only.
+#include <functional>
+#include <string>
+#include <vector>
+
 #include "rt/cell/controller/sampler_thread.hpp"
 #include "rt/cell/insertion/cell_ports.hpp"
 #include "rt/cell/safety/safety.hpp"
@@ -13,13 +17,19 @@ namespace rac::cell {
 
 class SamplerSensorPort final : public SensorPort {
  public:
+  /// `grid` (may be empty): when VAL's next requests come, so the settle ends in time for the
+  /// next command to catch one (steady_state_capture.hpp).
   SamplerSensorPort(Sampler& sampler, SamplerThread& thread, SteadyStateCapture& capture,
-                    Safety& safety, rt::Clock& clock);
+                    Safety& safety, rt::Clock& clock, std::function<RequestGrid()> grid = {});
 
   std::optional<Wrench> bias() override;
   std::optional<SteadyReading> read_steady() override;
   /// The pattern of the last read_steady(), with its timing (for reports).
   [[nodiscard]] const SpatialPattern& last_pattern() const noexcept { return last_; }
+  /// The settle times (each read_steady's wait) since the last call, as one line:
+  /// "settle: n=45 min=.. p10=.. p50=.. p90=.. max=.. ms; adaptive=40 settled=5 timeout=0
+  /// shaved=12", then forgets them ("" when there were none).
+  std::string take_settle_summary();
 
  private:
   Sampler& sampler_;
@@ -27,7 +37,11 @@ class SamplerSensorPort final : public SensorPort {
   SteadyStateCapture& capture_;
   Safety& safety_;
   rt::Clock& clock_;
+  std::function<RequestGrid()> grid_;
   SpatialPattern last_;
+  std::vector<rt::Nanos> settles_;  // the worker's own (not RT: it allocates, rarely)
+  int ends_[3] = {0, 0, 0};         // by SpatialPattern::End
+  int shaved_ = 0;                  // captures shortened to meet a request
 };
 
 }  // namespace rac::cell

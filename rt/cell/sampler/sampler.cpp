@@ -66,7 +66,8 @@ std::uint32_t Sampler::read_sensor() noexcept {
     ++still_count1_;
     flags |= sample_flag::kReadFailed;
   }
-  if (still_count1_ >= config_.stale_cycles) flags |= sample_flag::kStale;
+  if (still_count1_ >= config_.stale_cycles)
+    flags |= sample_flag::kStale | sample_flag::kCount1Stopped;
   return flags;
 }
 
@@ -76,7 +77,8 @@ std::uint32_t Sampler::check_dsp_status() noexcept {
   const std::uint16_t count_x = reader_.count_x();
   still_count_x_ = count_x == last_count_x_ ? still_count_x_ + 1 : 0;
   last_count_x_ = count_x;
-  if (still_count_x_ >= config_.stale_cycles) flags |= sample_flag::kStale;
+  if (still_count_x_ >= config_.stale_cycles)
+    flags |= sample_flag::kStale | sample_flag::kCountXStopped;
   const std::uint16_t errors = reader_.errors();
   if ((errors & jr3::error::kSatAll) != 0) flags |= sample_flag::kSaturated;
   if ((errors & (jr3::error::kFaultMask & ~jr3::error::kSatAll)) != 0)

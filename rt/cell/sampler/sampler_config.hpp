@@ -21,7 +21,9 @@ constexpr rt::Nanos kMinimumSettle = 362 * rt::kNanosPerMilli;
 
 struct SamplerConfig {
   int filter = 3;                          // JR3 filter index: 3 = 31.25 Hz
-  int stale_cycles = 40;                   // count1 (or count_x) still this long → stale (5 ms)
+  int stale_cycles = 40;                   // count1 (or count_x) still this many cycles → stale
+                                           // (40 cycles: 5 ms on schedule). Counted in cycles, not
+                                           // time: a stall that stops the sampler too is no news.
   double force_limit_lb = 15.0;            // any |f| >= this latches kOverForceLimit
   double moment_limit_lbin = 15.0;         // any |m| >= this latches kOverForceLimit
   int read_retries = 8;                    // torn-read attempts per cycle
@@ -44,6 +46,7 @@ struct CaptureConfig {
   double steady_spread = 0.05;                   // max standard deviation [lb or lb·in]
   rt::Nanos max_wait = 3 * rt::kNanosPerSecond;  // give up (result not steady)
   rt::Nanos poll = rt::kNanosPerMilli;           // how often the waiting thread looks
+  rt::Nanos window_time = 0;  // the window's length in time (samples / rate) [ns], for aligning
 
   /// settle >= kMinimumSettle unless adaptive; window >= 2; spreads and times positive.
   /// @throw SamplerConfigError

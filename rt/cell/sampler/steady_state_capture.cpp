@@ -45,14 +45,24 @@ void SteadyStateCapture::summarise(SpatialPattern& out) const noexcept {
                (out.flags & sample_flag::kUntrusted) == 0;
 }
 
-SpatialPattern SteadyStateCapture::capture() noexcept {
+rt::Nanos SteadyStateCapture::shave_for(const RequestGrid& grid, rt::Nanos settled) const noexcept {
+  if (grid.period <= 0 || grid.margin <= 0 || grid.last_request <= 0) return 0;
+  const rt::Nanos end = settled + config_.window_time;
+  const rt::Nanos since = end - grid.last_request;
+  if (since < 0) return 0;
+  const rt::Nanos to_next = (grid.period - since % grid.period) % grid.period;
+  return to_next < grid.margin ? grid.margin - to_next : 0;
+}
+
+SpatialPattern SteadyStateCapture::capture(const RequestGrid& grid) noexcept {
   SpatialPattern out;
   sampler_.arm_capture(false);
   drain_old();
   head_ = 0;
   filled_ = 0;
   const rt::Nanos start = clock_.now();
-  const rt::Nanos settled = start + config_.settle;
+  out.shaved = shave_for(grid, start + config_.settle);
+  const rt::Nanos settled = start + config_.settle - out.shaved;
   sampler_.arm_capture(true);
   bool settled_window = false;  // the window holds only samples from after the settle time
   for (;;) {

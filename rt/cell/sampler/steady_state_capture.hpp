@@ -25,6 +25,15 @@
 
 namespace rac::cell {
 
+/// When VAL's ALTER requests come (the link status): the capture ends its fixed wait just
+/// early enough for the command that follows it to catch the next request, instead of just
+/// missing it and waiting a whole period (see capture()).
+struct RequestGrid {
+  rt::Nanos last_request = 0;  // clock time of a request [ns]
+  rt::Nanos period = 0;        // VAL's period [ns]; 0: no alignment
+  rt::Nanos margin = 0;        // time the caller needs from the capture's end to its command
+};
+
 struct SpatialPattern {
   enum class End : std::uint8_t { kSettled, kAdaptive, kTimeout };
   jr3::Wrench mean = jr3::Wrench::Zero();    // [lb, lb·in]
@@ -32,6 +41,7 @@ struct SpatialPattern {
   double max_spread = 0;                     // largest of spread
   std::size_t samples = 0;                   // samples in the window
   rt::Nanos waited = 0;                      // from the call to the end [ns]
+  rt::Nanos shaved = 0;                      // taken off the settle to meet a request [ns]
   std::uint32_t flags = 0;                   // OR of the window's sample flags
   bool steady = false;
   End end = End::kTimeout;
@@ -43,7 +53,11 @@ class SteadyStateCapture {
   SteadyStateCapture(Sampler& sampler, rt::Clock& clock, const CaptureConfig& config);
 
   /// Blocks until the pattern is taken (see above). Call right after the move ends.
-  SpatialPattern capture() noexcept;
+  /// With a request grid, the fixed wait (settle + window) that would end less than
+  /// `margin` before a request ends `margin` before it instead: the settle is at most
+  /// `margin` shorter, and the next command is sent one period sooner. With margin 0 (the
+  /// simulated clock, where the caller's work takes no time) nothing changes.
+  SpatialPattern capture(const RequestGrid& grid = {}) noexcept;
 
   [[nodiscard]] const CaptureConfig& config() const noexcept { return config_; }
 
@@ -51,6 +65,7 @@ class SteadyStateCapture {
   void drain_old() noexcept;
   void add(const WrenchSample& s) noexcept;
   void summarise(SpatialPattern& out) const noexcept;
+  [[nodiscard]] rt::Nanos shave_for(const RequestGrid& grid, rt::Nanos settled) const noexcept;
 
   Sampler& sampler_;
   rt::Clock& clock_;

@@ -4,6 +4,7 @@
 // thread), so the wrench is stored as an array; wrench() gives the Eigen view.
 #include <array>
 #include <cstdint>
+#include <string>
 
 #include "io/jr3/memory_map.hpp"
 #include "rt/core/clock.hpp"
@@ -22,12 +23,18 @@ constexpr std::uint32_t kReadFailed = 1u << 6;      // every read attempt was to
 constexpr std::uint32_t kNewData = 1u << 7;         // count1 advanced since the last cycle
 constexpr std::uint32_t kTaring = 1u << 8;          // a host-side tare is averaging
 constexpr std::uint32_t kOverForceNow = 1u << 9;    // this sample itself is over a limit (live)
+constexpr std::uint32_t kCount1Stopped = 1u << 10;  // with kStale: count1 did not advance
+constexpr std::uint32_t kCountXStopped = 1u << 11;  // with kStale: count_x (DSP idle) did not
 /// Flags that mean the reading must not be trusted for learning. A torn read (kReadFailed) is
 /// not one of them: the sample then carries the last good reading, as a cycle without new data
 /// does, and a run of failed reads becomes kStale after stale_cycles. (On a loaded machine the
 /// simulated DSP is preempted mid-update now and then; one such cycle must not void a pattern.)
 constexpr std::uint32_t kUntrusted = kSaturated | kStale | kDspError | kSensorFault;
 }  // namespace sample_flag
+
+/// The flags in words, most telling first: "stale (count1 stopped) + sensor_fault (latched)"
+/// ("none" for 0). For logs and reports: a trip's value is a flags word, not a count.
+std::string describe_sample_flags(std::uint32_t flags);
 
 struct WrenchSample {
   std::uint64_t seq = 0;      // sampler cycle number, from 0
