@@ -77,7 +77,7 @@ void report_cycle(val::CycleResult r, const val::ValSimulator& val) {
           static_cast<unsigned long long>(val.stats().cycles), rt::to_millis(t.beyond_wire),
           rt::to_millis(t.own_lag));
     }
-    std::cerr << line << std::endl;
+    std::cout << line << std::endl;  // to the campaign's cellsim.log
   }
 }
 

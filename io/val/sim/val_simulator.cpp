@@ -268,48 +268,78 @@ void ValSimulator::send_request(rt::Nanos t0) {
   request_done_ = clock_.now();
 }
 
+// Real time, as a fair witness: VAL judges the reply on its own time, a clock that stops
+// whenever VAL itself could not run - a wait that woke after its own timer was due (a stalled
+// CPU), a wake-up that waited for a CPU (the thread's run delay), a gap between two steps of
+// its own. The wait is sliced (kSlice) so a stall is measured to within a slice; it lasts
+// until the deadline in VAL's own time, and the reply's bytes are timed on it.
+bool ValSimulator::await_reply_real(rt::Nanos t0, rt::Nanos deadline, PathReply& reply) {
+  constexpr rt::Nanos kSlice = rt::kNanosPerMilli;
+  constexpr rt::Nanos kStepSlack = 200 * rt::kNanosPerMicro;  // VAL's own work between waits
+  if (!run_delay_) run_delay_.emplace();                      // on the thread that runs the cycles
+  rt::Nanos arrival = -1;
+  rt::Nanos lost = 0;             // VAL's own lateness since its request's last byte
+  rt::Nanos due = request_done_;  // when VAL should be running again
+  reply_frame_bytes_ = decoder_.in_frame() ? reply_frame_bytes_ : 0;
+  std::array<std::uint8_t, 512> buf{};
+  while (active_ && arrival < 0) {
+    rt::Nanos now = rt::real_clock().now();
+    lost += std::max<rt::Nanos>(0, now - due - kStepSlack);
+    const rt::Nanos own_now = now - lost;
+    if (own_now >= deadline) break;
+    const rt::Nanos slice_end = now + std::min(kSlice, deadline - own_now);
+    const rt::Nanos delay_before = run_delay_->read();
+    const bool ready = poll_until(slice_end, true);
+    now = rt::real_clock().now();
+    const rt::Nanos waited_for_cpu = std::max<rt::Nanos>(0, run_delay_->read() - delay_before);
+    const rt::Nanos past_timer = std::max<rt::Nanos>(0, now - slice_end - kStepSlack);
+    lost += std::max(waited_for_cpu, past_timer);
+    due = now;
+    if (!ready) continue;
+    const IoResult got = alter_.read_some(buf, 0);
+    if (got.status == IoStatus::kOk) {
+      feed_alter_bytes({buf.data(), got.bytes}, now - lost, &reply, &arrival);
+    }
+    due = rt::real_clock().now();
+  }
+  reply_lag_ = lost;
+  timing_.request_written = request_done_ - t0;
+  timing_.deadline = deadline - t0;
+  timing_.own_lag = lost;
+  stats_.sim_lag_max = std::max(stats_.sim_lag_max, lost);
+  if (arrival < 0) return false;
+  timing_.reply_read = clock_.now() - t0;
+  timing_.reply_arrival = arrival - t0;
+  timing_.beyond_wire = arrival - request_done_ - config_.alter.wire_time(reply_frame_bytes_seen_);
+  const bool on_time = arrival <= deadline;
+  if (on_time && arrival + lost > deadline) ++stats_.sim_lag;
+  if (!on_time) stats_.late_delay_max = std::max(stats_.late_delay_max, timing_.beyond_wire);
+  return on_time;
+}
+
 bool ValSimulator::await_reply(rt::Nanos t0, rt::Nanos deadline, PathReply& reply) {
-  const bool lockstep = mode_ == TimingMode::kLockStep;
+  if (mode_ == TimingMode::kRealTime) return await_reply_real(t0, deadline, reply);
   const rt::Nanos sent_real = rt::real_clock().now();
-  rt::Nanos wait_end = lockstep ? sent_real + config_.lockstep_liveness_poll : deadline;
+  rt::Nanos wait_end = sent_real + config_.lockstep_liveness_poll;
   rt::Nanos arrival = -1;
   reply_frame_bytes_ = decoder_.in_frame() ? reply_frame_bytes_ : 0;
   std::array<std::uint8_t, 512> buf{};
-  if (!lockstep && !run_delay_) run_delay_.emplace();  // on the thread that runs the cycles
-  reply_lag_ = 0;
-  for (;;) {
-    if (!active_ || arrival >= 0) break;
+  while (active_ && arrival < 0) {
     if (rt::real_clock().now() >= wait_end) {
       // Lock-step: a host slow in real time is waited for; only a host that is gone is not.
-      if (!lockstep || !peer_alive_()) break;
+      if (!peer_alive_()) break;
       wait_end = rt::real_clock().now() + config_.lockstep_liveness_poll;
     }
-    const rt::Nanos delay_before = lockstep ? 0 : run_delay_->read();
     if (!poll_until(wait_end, true)) continue;
     const IoResult got = alter_.read_some(buf, 0);
-    // How long VAL waited for a CPU after the bytes woke it: its own lateness, not the host's.
-    const rt::Nanos own_lag =
-        lockstep ? 0 : std::max<rt::Nanos>(0, run_delay_->read() - delay_before);
     if (got.status == IoStatus::kOk) {
-      reply_lag_ = own_lag;
-      feed_alter_bytes({buf.data(), got.bytes}, rt::real_clock().now() - own_lag, &reply, &arrival);
+      feed_alter_bytes({buf.data(), got.bytes}, rt::real_clock().now(), &reply, &arrival);
     }
   }
-  timing_.request_written = sent_real - (lockstep ? sent_real : t0);
+  timing_.request_written = 0;
   timing_.deadline = deadline - t0;
   if (arrival < 0) return false;
-  timing_.reply_read = lockstep ? rt::real_clock().now() - sent_real : clock_.now() - t0;
-  if (!lockstep) {
-    timing_.reply_arrival = arrival - t0;
-    timing_.own_lag = reply_lag_;
-    timing_.beyond_wire =
-        arrival - request_done_ - config_.alter.wire_time(reply_frame_bytes_seen_);
-    stats_.sim_lag_max = std::max(stats_.sim_lag_max, reply_lag_);
-    const bool on_time = arrival <= deadline;
-    if (on_time && arrival + reply_lag_ > deadline) ++stats_.sim_lag;
-    if (!on_time) stats_.late_delay_max = std::max(stats_.late_delay_max, timing_.beyond_wire);
-    return on_time;
-  }
+  timing_.reply_read = rt::real_clock().now() - sent_real;
   // Lock-step: simulated arrival = t0 + W(request) + W(reply). The host's real turnaround is
   // not charged: on a loaded machine pty delivery alone can take tens of milliseconds, and a
   // simulated campaign must give the same result however busy the machine is. Deadline

@@ -13,11 +13,13 @@
 //  - kRealTime (valsim's own loop): run_cycle() sleeps on the real clock until the cycle
 //    start t0, writes the request byte by byte as each would arrive at `baud` (10 bits per
 //    byte), and times the reply with the same wire model: byte i of the reply arrives at
-//    max(read time, arrival of byte i-1) + byte time. The read time is when the reply woke
-//    VAL: the time VAL's thread then waited for a CPU (its run delay, rt/core/run_delay.hpp)
-//    is VAL's own lateness, counted as simulator lag (ValStats::sim_lag), never charged to
-//    the host. A reply late even so is logged with its delay beyond the wire time (the host's
-//    turnaround plus the transport's delivery; the host reports its own turnaround).
+//    max(read time, arrival of byte i-1) + byte time. Times are VAL's own: a clock that stops
+//    whenever VAL itself could not run (a wait woken after its own timer was due, a wake-up
+//    that waited for a CPU - its run delay, rt/core/run_delay.hpp - or a gap in its own
+//    steps). A reply on time only thanks to that is counted as simulator lag
+//    (ValStats::sim_lag), never charged to the host. A reply late even so is logged with its delay
+//    beyond the wire time (the host's turnaround plus the transport's delivery; the host reports
+//    its own turnaround).
 //  - kLockStep (embedded in the simulated cell, which owns a SimClock): the caller calls
 //    run_cycle() at each ALTER cycle start; t0 = clock.now(). The request is written at once;
 //    the reply is awaited in real time for as long as the host lives (the peer-alive check,
@@ -180,6 +182,7 @@ class ValSimulator {
   void send_request(rt::Nanos t0);
   void write_junk(std::uint64_t cycle);
   bool await_reply(rt::Nanos t0, rt::Nanos deadline, PathReply& reply);
+  bool await_reply_real(rt::Nanos t0, rt::Nanos deadline, PathReply& reply);
   void feed_alter_bytes(std::span<const std::uint8_t> bytes, rt::Nanos read_time, PathReply* reply,
                         rt::Nanos* arrival);
   CycleResult finish_cycle(bool on_time, const PathReply& reply);

@@ -88,10 +88,20 @@ StepResult AlterScheduler::step(rt::Nanos max_wait) noexcept {
   }
   rt::Nanos now = clock_.now();
   const bool watching = status_.state == LinkState::kActive && !silence_reported_;
-  const rt::Nanos silence_at = status_.last_request_at + config_.silence_timeout;
+  // Silence is judged on the time this thread was there to hear a request: a wait that woke
+  // later than it asked (this CPU stalled, VAL's simulator with it) does not count.
+  const rt::Nanos silence_at = status_.last_request_at + config_.silence_timeout + own_stall_;
   const rt::Nanos wait = watching ? std::clamp<rt::Nanos>(silence_at - now, 0, max_wait) : max_wait;
   const val::IoResult r = line_->read_some(rx_buf_, wait);
   const rt::Nanos t_read = clock_.now();
+  if (r.status == IoStatus::kTimeout && clock_.kind() == rt::ClockKind::kReal &&
+      t_read - (now + wait) > kOwnStall) {
+    own_stall_ += t_read - (now + wait);
+    own_stalls_.fetch_add(1, std::memory_order_relaxed);
+    if (watching && t_read < status_.last_request_at + config_.silence_timeout + own_stall_) {
+      return StepResult::kIdle;
+    }
+  }
   if (r.status == IoStatus::kClosed || r.status == IoStatus::kError) {
     finish_unconfirmed(t_read);
     enter_fault(LinkState::kLineBroken, LinkEventKind::kLineBroken,
@@ -180,6 +190,7 @@ void AlterScheduler::handle_request(const val::PathRequest& m, std::size_t reque
                                     rt::Nanos t_read) noexcept {
   status_.pose = m.pose;
   status_.last_request_at = t_read;
+  own_stall_ = 0;
   if (status_.state == LinkState::kSilent) status_.state = LinkState::kActive;  // fault stays
   silence_reported_ = false;
   if (m.repeated) {

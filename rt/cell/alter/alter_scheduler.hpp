@@ -117,6 +117,10 @@ class AlterScheduler {
   [[nodiscard]] std::uint64_t cycles_answered() const noexcept {
     return answered_.load(std::memory_order_acquire);
   }
+  /// Waits of this thread that woke more than kOwnStall late (its CPU stalled). Any thread.
+  [[nodiscard]] std::uint64_t own_stalls() const noexcept {
+    return own_stalls_.load(std::memory_order_relaxed);
+  }
   [[nodiscard]] rt::Nanos host_budget() const noexcept {
     return config_.timing.nominal_host_budget();
   }
@@ -171,6 +175,10 @@ class AlterScheduler {
   std::atomic<bool> fault_{false};
   std::atomic<std::uint64_t> answered_{0};
   rt::Nanos last_turnaround_ = 0;  // the last reply's turnaround (ALTER thread) [ns]
+  // This thread's own oversleep since the last request (its CPU stalled): not VAL's silence.
+  static constexpr rt::Nanos kOwnStall = 2 * rt::kNanosPerMilli;
+  rt::Nanos own_stall_ = 0;
+  std::atomic<std::uint64_t> own_stalls_{0};
   std::atomic<std::uint64_t> repeated_{0};
   std::atomic<std::uint64_t> aborts_{0};
   std::atomic<bool> stop_{false};
