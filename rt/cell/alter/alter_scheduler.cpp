@@ -88,10 +88,20 @@ StepResult AlterScheduler::step(rt::Nanos max_wait) noexcept {
   }
   rt::Nanos now = clock_.now();
   const bool watching = status_.state == LinkState::kActive && !silence_reported_;
-  const rt::Nanos silence_at = status_.last_request_at + config_.silence_timeout;
+  // Silence is judged on the time this thread was there to hear a request: a wait that woke
+  // later than it asked (this CPU stalled, VAL's simulator with it) does not count.
+  const rt::Nanos silence_at = status_.last_request_at + config_.silence_timeout + own_stall_;
   const rt::Nanos wait = watching ? std::clamp<rt::Nanos>(silence_at - now, 0, max_wait) : max_wait;
   const val::IoResult r = line_->read_some(rx_buf_, wait);
   const rt::Nanos t_read = clock_.now();
+  if (r.status == IoStatus::kTimeout && clock_.kind() == rt::ClockKind::kReal &&
+      t_read - (now + wait) > kOwnStall) {
+    own_stall_ += t_read - (now + wait);
+    own_stalls_.fetch_add(1, std::memory_order_relaxed);
+    if (watching && t_read < status_.last_request_at + config_.silence_timeout + own_stall_) {
+      return StepResult::kIdle;
+    }
+  }
   if (r.status == IoStatus::kClosed || r.status == IoStatus::kError) {
     finish_unconfirmed(t_read);
     enter_fault(LinkState::kLineBroken, LinkEventKind::kLineBroken,
@@ -180,12 +190,13 @@ void AlterScheduler::handle_request(const val::PathRequest& m, std::size_t reque
                                     rt::Nanos t_read) noexcept {
   status_.pose = m.pose;
   status_.last_request_at = t_read;
+  own_stall_ = 0;
   if (status_.state == LinkState::kSilent) status_.state = LinkState::kActive;  // fault stays
   silence_reported_ = false;
   if (m.repeated) {
     repeated_.fetch_add(1, std::memory_order_relaxed);
     ++status_.repeated;
-    emit(LinkEventKind::kRepeated, t_read, request_counter_, m.seq);
+    emit(LinkEventKind::kRepeated, t_read, request_counter_, m.seq, last_turnaround_);
   }
   if (!(have_reply_ && m.seq == reply_seq_)) {
     ++request_counter_;
@@ -308,6 +319,7 @@ void AlterScheduler::send_reply(std::size_t request_bytes, rt::Nanos t_read) noe
   const rt::Nanos done = clock_.now();
   const val::IoResult w = line_->write_all({out.data(), reply_size_}, config_.timing.period);
   answered_.store(cycle, std::memory_order_release);
+  last_turnaround_ = done - t_read;
   ++status_.requests;
   if (w.status == IoStatus::kClosed || w.status == IoStatus::kError)
     return;  // next read reports it
