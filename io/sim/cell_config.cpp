@@ -8,12 +8,14 @@ namespace cd = config_detail;
 
 CellConfig parse_cell_config(std::string_view text, const std::string& src) {
   const toml::table root = cd::parse_text(text, src);
-  cd::check_keys(root, {"support", "arm", "sensor", "cell"}, src, "");
+  cd::check_keys(root, {"support", "arm", "sensor", "cell", "teach"}, src, "");
   const auto& sup = cd::section(root, "support", src);
   const auto& arm = cd::section(root, "arm", src);
   const auto& sen = cd::section(root, "sensor", src);
   const auto& cell = cd::section(root, "cell", src);
-  cd::check_keys(sup, {"linear_lb_per_mm", "angular_lbin_per_deg"}, src, "support");
+  const auto& teach = cd::section(root, "teach", src);
+  cd::check_keys(sup, {"linear_lb_per_mm", "angular_lbin_per_deg", "compliance_centre_mm"}, src,
+                 "support");
   cd::check_keys(arm,
                  {"errors", "systematic_leak", "leak_sign", "backlash_mm", "backlash_deg",
                   "repeatability_mm", "stretch"},
@@ -24,6 +26,7 @@ CellConfig parse_cell_config(std::string_view text, const std::string& src) {
                   "drift_acceleration", "load_weight_lb", "load_com_mm", "quantise"},
                  src, "sensor");
   cd::check_keys(cell, {"start_height_mm"}, src, "cell");
+  cd::check_keys(teach, {"force_bound_lb", "tilt_deg"}, src, "teach");
 
   CellConfig c;
   const auto num = [&](const toml::table& t, std::string_view section, std::string_view key,
@@ -31,6 +34,7 @@ CellConfig parse_cell_config(std::string_view text, const std::string& src) {
                        double max) { value = cd::number(t, key, value, min, max, src, section); };
   num(sup, "support", "linear_lb_per_mm", c.support.linear_lb_per_mm, 0.1, 1000.0);
   num(sup, "support", "angular_lbin_per_deg", c.support.angular_lbin_per_deg, 0.1, 10000.0);
+  num(sup, "support", "compliance_centre_mm", c.support.compliance_centre_mm, 0.0, 500.0);
   c.arm.errors_enabled = cd::flag(arm, "errors", true, src, "arm");
   c.arm.systematic_leak = cd::flag(arm, "systematic_leak", false, src, "arm");
   num(arm, "arm", "leak_sign", c.arm.leak_sign, -1.0, 1.0);
@@ -54,6 +58,9 @@ CellConfig parse_cell_config(std::string_view text, const std::string& src) {
   num(sen, "sensor", "load_com_mm", s.load_com_mm, -500.0, 500.0);
   s.quantise = cd::flag(sen, "quantise", true, src, "sensor");
   num(cell, "cell", "start_height_mm", c.start_height_mm, 0.5, 200.0);
+  // Below the 15 lb force limit: a taught press must not trip it.
+  num(teach, "teach", "force_bound_lb", c.teach.force_bound_lb, 0.5, 14.5);
+  num(teach, "teach", "tilt_deg", c.teach.tilt_deg, 0.5, 45.0);
   return c;
 }
 

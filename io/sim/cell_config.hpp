@@ -1,7 +1,8 @@
 #pragma once
 // The simulated cell's physics settings: config/cell/cell.toml (optional; every key optional,
 // the defaults below are BRIEF's). Unknown keys and bad values are errors naming the key.
-//   [support] linear_lb_per_mm (15), angular_lbin_per_deg (30)
+//   [support] linear_lb_per_mm (15), angular_lbin_per_deg (30), compliance_centre_mm (0: at
+//             the tip; the height above it where the linear spring acts)
 //   [arm]     errors (true), systematic_leak (false), leak_sign (1), backlash_mm (0.05),
 //   backlash_deg (0.02),
 //             repeatability_mm (0.2: 3 sigma of a PLACE/HOME), stretch (0.6: 0 folded, 1 at
@@ -11,6 +12,8 @@
 //             stretch_gain (1), drift_lb_per_day (0.5), drift_acceleration (1),
 //             load_weight_lb (1.2), load_com_mm (60), quantise (true)
 //   [cell]    start_height_mm (8: the tip's height above the top face after PLACE/HOME)
+//   [teach]   force_bound_lb (7.5: the level `cellsim teach` presses each DOF to, < the 15 lb
+//             force limit), tilt_deg (10: its free-space tilt for Rx / Ry)
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -22,6 +25,12 @@
 
 namespace rac::sim {
 
+/// `cellsim teach`'s procedure settings (teach_command.hpp).
+struct TeachConfig {
+  double force_bound_lb = 7.5;
+  double tilt_deg = 10.0;
+};
+
 struct CellConfig {
   SupportStiffness support;
   PumaErrorConfig arm;
@@ -29,6 +38,7 @@ struct CellConfig {
   double stretch = 0.6;
   SensorPhysicsConfig sensor;
   double start_height_mm = 8.0;
+  TeachConfig teach;
 };
 
 /// Parses cell.toml text. @throw ConfigError

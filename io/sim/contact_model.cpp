@@ -2,6 +2,7 @@
 
 #include <Eigen/LU>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -107,6 +108,7 @@ ContactModel::ContactModel(const PartsConfig& parts, const SupportStiffness& sup
       numerics_(numerics),
       k_lin_(support.linear_lb_per_mm),
       k_ang_(support.angular_lbin_per_deg * kMmPerInch / kRadPerDeg),
+      centre_mm_(support.compliance_centre_mm),
       mu_(parts.friction) {
   std::vector<Eigen::Vector2d> outline;
   peg_.outline(numerics.outline_points, 0.0, outline);
@@ -332,16 +334,23 @@ bool ContactModel::newton(const Vec3& p_cmd, const Mat3& r_cmd) noexcept {
   const double max_step_rad = 2.0 * numerics_.substep_deg * kRadPerDeg;
   for (int it = 0; it < numerics_.max_newton_iterations; ++it) {
     evaluate(p_, r_, ev, false);
+    // The support: its linear spring acts at the compliance centre a up the peg's axis.
+    const Vec3 a = r_ * Vec3(0.0, 0.0, centre_mm_);
+    const Vec3 a_cmd = r_cmd * Vec3(0.0, 0.0, centre_mm_);
+    const Vec3 f_support = k_lin_ * ((p_cmd + a_cmd) - (p_ + a));
     Vec6 residual = ev.wrench;
-    residual.head<3>() += k_lin_ * (p_cmd - p_);
-    residual.tail<3>() += k_ang_ * rotation_vector(r_cmd * r_.transpose());
+    residual.head<3>() += f_support;
+    residual.tail<3>() += k_ang_ * rotation_vector(r_cmd * r_.transpose()) + a.cross(f_support);
     if (residual.head<3>().norm() < numerics_.force_tolerance_lb &&
         residual.tail<3>().norm() < numerics_.moment_tolerance_lbmm) {
       return true;
     }
+    const Mat3 ax = cross_matrix(a);
     Mat6 h = ev.stiffness;
     h.topLeftCorner<3, 3>() += k_lin_ * Mat3::Identity();
-    h.bottomRightCorner<3, 3>() += k_ang_ * Mat3::Identity();
+    h.topRightCorner<3, 3>() -= k_lin_ * ax;
+    h.bottomLeftCorner<3, 3>() += k_lin_ * ax;
+    h.bottomRightCorner<3, 3>() += k_ang_ * Mat3::Identity() - k_lin_ * ax * ax;
     Vec6 dq = h.partialPivLu().solve(residual);
     const double scale =
         std::max({1.0, dq.head<3>().norm() / max_step_mm, dq.tail<3>().norm() / max_step_rad});
@@ -467,28 +476,40 @@ void ContactModel::classify() noexcept {
     res.state = p_.z() < -c ? ContactState::kInserted : ContactState::kFree;
     return;
   }
+  // A feature counts when its contacts together carry a significant share of the load: a
+  // load spread over many samples (the peg flat on the hole's bottom, a section lying along
+  // the chamfer) is no less real for each sample's share being small.
   const double significant = std::max(1e-4, 0.02 * total_normal);
-  bool bottom = false, chamfer = false, rim = false, stuck = false, opposed = false;
-  bool side = false;
+  double on_bottom = 0.0, on_chamfer = 0.0, on_rim = 0.0, on_side = 0.0;
+  // Side contacts binned by the azimuth of their normal: opposed bins both loaded = two-point.
+  constexpr int kBins = 12;
+  std::array<double, kBins> by_azimuth{};
+  bool stuck = false;
   double rim_height = 0.0;
-  for (std::size_t i = 0; i < samples_.size(); ++i) {
-    const ContactSample& s = samples_[i];
-    if (s.normal_force < significant) continue;
-    bottom = bottom || s.feature == Feature::kBottom;
-    chamfer = chamfer || s.feature == Feature::kChamfer;
-    rim = rim || s.feature == Feature::kRimUnderPeg;
-    if (!is_side_contact(s, c)) continue;
-    side = true;
-    stuck = stuck || !s.slipping;
+  for (const ContactSample& s : samples_) {
+    if (s.feature == Feature::kBottom) on_bottom += s.normal_force;
+    if (s.feature == Feature::kChamfer) on_chamfer += s.normal_force;
+    if (s.feature == Feature::kRimUnderPeg) on_rim += s.normal_force;
+    if (!is_side_contact(s, c) || s.normal_force < 1e-9) continue;
+    on_side += s.normal_force;
+    stuck = stuck || (!s.slipping && s.normal_force >= significant);
     if (s.feature == Feature::kRimOnSide) rim_height = std::max(rim_height, s.height_on_peg);
-    const Eigen::Vector2d ni = s.normal.head<2>().normalized();
-    for (std::size_t j = i + 1; j < samples_.size(); ++j) {
-      const ContactSample& t = samples_[j];
-      if (t.normal_force < significant) continue;
-      if (!is_side_contact(t, c)) continue;
-      opposed = opposed || ni.dot(t.normal.head<2>().normalized()) < -0.5;
+    const double azimuth = std::atan2(s.normal.y(), s.normal.x());  // -pi..pi
+    const int bin = static_cast<int>(std::floor((azimuth + kPi) / (2.0 * kPi) * kBins)) % kBins;
+    by_azimuth[static_cast<std::size_t>(bin)] += s.normal_force;
+  }
+  bool opposed = false;
+  for (int b = 0; b < kBins; ++b) {
+    if (by_azimuth[static_cast<std::size_t>(b)] < significant) continue;
+    for (int d = -1; d <= 1; ++d) {
+      const int o = (b + kBins / 2 + d + kBins) % kBins;
+      opposed = opposed || by_azimuth[static_cast<std::size_t>(o)] >= significant;
     }
   }
+  const bool bottom = on_bottom >= significant;
+  const bool chamfer = on_chamfer >= significant;
+  const bool rim = on_rim >= significant;
+  const bool side = on_side >= significant;
   if (bottom) {
     res.state = ContactState::kBottom;
   } else if (opposed) {

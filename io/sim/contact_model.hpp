@@ -3,8 +3,10 @@
 //
 // Physics. The peg is a rigid prism (its section, body length L above the tip). It hangs from
 // the arm through a 6-DOF linear spring (arm + gripper + sensor in series) whose compliance
-// centre is the peg's tip centre: the support pulls the peg toward the commanded pose with
-//   F_s = K_lin (p_cmd - p),   M_s = K_ang * rotvec(R_cmd * R^T).
+// centre sits h = compliance_centre_mm up the peg's axis from the tip centre (a = R (0,0,h)):
+// the support pulls the peg toward the commanded pose with
+//   F_s = K_lin ((p_cmd + a_cmd) - (p + a)),   M_s = K_ang * rotvec(R_cmd * R^T) + a x F_s
+// (h = 0: the compliance centre at the tip, Whitney's remote-centre case).
 // Quasi-static: inertia is ignored, so the actual pose is the one where the support and the
 // contacts balance, F_s + F_c = 0 and M_s + M_c = 0 (moments about the tip centre). The
 // output wrench is the contact part F_c, M_c; at equilibrium it equals K*(actual - commanded),
@@ -54,6 +56,10 @@ namespace rac::sim {
 struct SupportStiffness {
   double linear_lb_per_mm = 15.0;
   double angular_lbin_per_deg = 30.0;
+  /// Height of the compliance centre above the tip along the peg's axis [mm]: where the
+  /// linear spring acts. 0 = at the tip (Whitney's remote centre); a real arm + gripper +
+  /// sensor in series has it higher, so a tilt of the peg also strains the linear spring.
+  double compliance_centre_mm = 0.0;
 };
 
 /// Numerical choices of the contact solver. The defaults keep the geometry error near 1 µm.
@@ -177,8 +183,9 @@ class ContactModel {
   Section peg_;
   Section hole_;
   ContactNumerics numerics_;
-  double k_lin_;  // [lb/mm]
-  double k_ang_;  // [lb·mm/rad]
+  double k_lin_;      // [lb/mm]
+  double k_ang_;      // [lb·mm/rad]
+  double centre_mm_;  // compliance centre above the tip [mm]
   double mu_;
 
   std::vector<Eigen::Vector3d> peg_points_;  // bottom outline, peg frame

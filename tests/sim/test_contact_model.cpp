@@ -12,7 +12,14 @@
 namespace rac::sim {
 namespace {
 
-using test::shipped_parts;
+// BRIEF's geometry (a 4 mm chamfer, mu 0.3), which these cases are written for, whatever the
+// shipped files are calibrated to.
+PartsConfig shipped_parts(const std::string& name) {
+  PartsConfig p = test::shipped_parts(name);
+  if (p.chamfered()) p.chamfer_width_mm = 4.0;
+  p.friction = 0.3;
+  return p;
+}
 
 Pose6 pose(double x, double y, double z, double rx = 0, double ry = 0, double rz = 0) {
   return {x, y, z, rx, ry, rz};
