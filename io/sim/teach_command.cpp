@@ -29,6 +29,7 @@ struct TeachCase {
   int component;            // 0..5: fx fy fz mx my mz
   double level;             // |component| to reach [lb or lb·in]
   bool z_candidates;        // Z+ / Z- allowed as the relieving motion
+  bool free_tilt = false;   // tilted in free space: the pattern is the load's weight, not contact
 };
 
 Pose6 add(const Pose6& a, const Pose6& b, double k = 1.0) {
@@ -41,46 +42,54 @@ Pose6 increment(nnc::Motion m) {
   return {v[0], v[1], v[2], v[3], v[4], v[5]};
 }
 
-std::vector<TeachCase> cases(const PartsConfig& parts, bool prime) {
+// Section 8.2.2's procedure: the linear DOFs pressed against the block's faces (its top face
+// for Z, the hole's wall, the block's vertical face within reach, for X and Y) up to the teach
+// force bound; Rx and Ry tilted in free space (the load's weight is the pattern); Rz with the
+// square peg twisted in its square hole up to the bound (lb·in).
+std::vector<TeachCase> cases(const PartsConfig& parts, const TeachConfig& o, bool prime) {
   std::vector<TeachCase> c;
   const Pose6 none{};
+  const double bound = o.force_bound_lb;
   c.push_back({"free space", false, {30, 0, 8}, {30, 0, 8}, none, 2, 0.0, false});
-  c.push_back({"face: pressed down", false, {30, 25, 1}, {30, 25, 1}, {0, 0, -0.1}, 2, 7.5, true});
+  c.push_back(
+      {"face: pressed down", false, {30, 25, 1}, {30, 25, 1}, {0, 0, -0.02}, 2, bound, true});
   const struct {
     const char* name;
     Pose6 push;
     int k;
-  } walls[] = {{"wall on +X", {0.1, 0, 0}, 0},
-               {"wall on -X", {-0.1, 0, 0}, 0},
-               {"wall on +Y", {0, 0.1, 0}, 1},
-               {"wall on -Y", {0, -0.1, 0}, 1}};
+  } walls[] = {{"wall on +X", {0.02, 0, 0}, 0},
+               {"wall on -X", {-0.02, 0, 0}, 0},
+               {"wall on +Y", {0, 0.02, 0}, 1},
+               {"wall on -Y", {0, -0.02, 0}, 1}};
   for (const auto& w : walls)
-    c.push_back({w.name, false, {0, 0, 5}, {0, 0, -8}, w.push, w.k, 7.5, false});
+    c.push_back({w.name, false, {0, 0, 5}, {0, 0, -8}, w.push, w.k, bound, false});
   const struct {
     const char* name;
-    Pose6 push;
+    Pose6 tilt;
     int k;
-  } tilts[] = {{"tilted +Rx in the hole", {0, 0, 0, 0.1, 0, 0}, 3},
-               {"tilted -Rx in the hole", {0, 0, 0, -0.1, 0, 0}, 3},
-               {"tilted +Ry in the hole", {0, 0, 0, 0, 0.1, 0}, 4},
-               {"tilted -Ry in the hole", {0, 0, 0, 0, -0.1, 0}, 4}};
-  for (const auto& t : tilts)
-    c.push_back({t.name, false, {0, 0, 5}, {0, 0, -10}, t.push, t.k, 7.5, false});
+  } tilts[] = {{"tilted +Rx in free space", {0, 0, 0, 1, 0, 0}, 3},
+               {"tilted -Rx in free space", {0, 0, 0, -1, 0, 0}, 3},
+               {"tilted +Ry in free space", {0, 0, 0, 0, 1, 0}, 4},
+               {"tilted -Ry in free space", {0, 0, 0, 0, -1, 0}, 4}};
+  for (const auto& t : tilts) {
+    const Pose6 tilted = add(Pose6{30, 0, 8}, t.tilt, o.tilt_deg);
+    c.push_back({t.name, false, {30, 0, 8}, tilted, none, t.k, 0.0, false, true});
+  }
   c.push_back({"square twisted +Rz in its hole",
                true,
                {0, 0, 5},
                {0, 0, -8},
-               {0, 0, 0, 0, 0, 0.1},
+               {0, 0, 0, 0, 0, 0.01},
                5,
-               7.5,
+               bound,
                false});
   c.push_back({"square twisted -Rz in its hole",
                true,
                {0, 0, 5},
                {0, 0, -8},
-               {0, 0, 0, 0, 0, -0.1},
+               {0, 0, 0, 0, 0, -0.01},
                5,
-               7.5,
+               bound,
                false});
   if (!parts.chamfered()) {
     const double o = 0.4;  // one X step from the centre: the relieving move drops it in
@@ -146,11 +155,57 @@ Wrench6 tare_in_free_space(SensorPhysics& sensor) {
   return sum / 256.0;
 }
 
+// The load's weight as the sensor reads it in orientation `r`, less the upright tare: what a
+// tilt in free space shows (no contact).
+Wrench6 weight_change(const SensorPhysicsConfig& config, const Pose6& pose) {
+  SensorPhysics s(config, 0);
+  s.set_static(Wrench{}, Eigen::Matrix3d::Identity());
+  const Wrench6 upright = s.gravity();
+  s.set_static(Wrench{}, rotation_of(pose));
+  return s.gravity() - upright;
+}
+
+std::string format_number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
 PartsConfig square_of(const PartsConfig& parts) {
   PartsConfig s = parts;
   s.section = SectionKind::kSquare;
   s.name = "square (teaching Rz)";
   return s;
+}
+
+}  // namespace
+
+namespace {
+
+// The motion after which F is smallest, tried from copies of the taught state (each candidate
+// up to kTrialRepeats increments). A free-space tilt has no contact: its F is the weight's
+// change, which only a rotation back relieves.
+nnc::Motion relieving_motion(const TeachCase& t, const ContactModel& model, const Pose6& cmd,
+                             const SensorPhysicsConfig& sensor, double& best_f) {
+  nnc::Motion best = nnc::Motion::kZMinus;
+  best_f = std::numeric_limits<double>::infinity();
+  for (std::size_t m = 0; m < nnc::kMotionCount; ++m) {
+    const auto motion = static_cast<nnc::Motion>(m);
+    const bool z = motion == nnc::Motion::kZPlus || motion == nnc::Motion::kZMinus;
+    if (z && !t.z_candidates) continue;
+    ContactModel trial = model;
+    double f = std::numeric_limits<double>::infinity();
+    for (int rep = 1; rep <= kTrialRepeats; ++rep) {
+      const Pose6 to = add(cmd, increment(motion), rep);
+      f = std::min(
+          f, t.free_tilt ? weight_change(sensor, to).norm() : trial.move_to(to).wrench.magnitude());
+    }
+    if (f < best_f) {
+      best_f = f;
+      best = motion;
+    }
+  }
+  return best;
 }
 
 }  // namespace
@@ -166,12 +221,12 @@ int run_teach(const TeachOptions& o, std::ostream& log) {
   nnc::KnowledgeBase kb;
   kb.set_scaling(scaling);
 
-  for (const TeachCase& t : cases(parts, o.prime)) {
+  for (const TeachCase& t : cases(parts, cell.teach, o.prime)) {
     ContactModel model(t.square_peg ? square_of(parts) : parts, cell.support);
     model.reset(t.start);
     Pose6 cmd = t.approach;
     const ContactResult* r = &model.move_to(cmd);
-    for (int step = 0; step < 400 && std::abs(r->wrench[t.component]) < t.level; ++step) {
+    for (int step = 0; step < 2000 && std::abs(r->wrench[t.component]) < t.level; ++step) {
       cmd = add(cmd, t.push);
       r = &model.move_to(cmd);
     }
@@ -183,31 +238,16 @@ int run_teach(const TeachOptions& o, std::ostream& log) {
     int dominant = 0;
     for (int k = 0; k < 6; ++k)
       dominant = std::abs(pattern[k]) > std::abs(pattern[dominant]) ? k : dominant;
-    if (t.level > 0.0 && dominant != t.component) {
+    const bool taught = t.level > 0.0 || t.free_tilt;
+    if (taught && dominant != t.component) {
       throw ConfigError("teach " + t.name + ": component " + std::to_string(dominant) +
                         " dominates, not " + std::to_string(t.component));
     }
-    nnc::Motion best = nnc::Motion::kZMinus;
-    double best_f = std::numeric_limits<double>::infinity();
-    const double f_before = r->wrench.magnitude();
-    if (t.level > 0.0) {
-      for (std::size_t m = 0; m < nnc::kMotionCount; ++m) {
-        const auto motion = static_cast<nnc::Motion>(m);
-        const bool z = motion == nnc::Motion::kZPlus || motion == nnc::Motion::kZMinus;
-        if (z && !t.z_candidates) continue;
-        ContactModel trial = model;
-        double f = std::numeric_limits<double>::infinity();
-        for (int rep = 1; rep <= kTrialRepeats; ++rep) {
-          f = std::min(f, trial.move_to(add(cmd, increment(motion), rep)).wrench.magnitude());
-        }
-        if (f < best_f) {
-          best_f = f;
-          best = motion;
-        }
-      }
-    } else {
-      best_f = f_before;
-    }
+    const double f_before =
+        t.free_tilt ? weight_change(cell.sensor, cmd).norm() : r->wrench.magnitude();
+    double best_f = f_before;
+    const nnc::Motion best =
+        taught ? relieving_motion(t, model, cmd, cell.sensor, best_f) : nnc::Motion::kZMinus;
     nnc::Wrench w;
     for (int k = 0; k < 6; ++k) w[k] = pattern[k];
     kb.add_primitive(scaling.scale(w).values, best);
@@ -222,7 +262,9 @@ int run_teach(const TeachOptions& o, std::ostream& log) {
       "RAC knowledge base: PKB" + std::string(o.prime ? "'" : "") +
       " TAUGHT in the simulated cell by\n" + "`cellsim teach --parts " + o.parts +
       (o.prime ? " --prime" : "") + " --seed " + std::to_string(o.seed) +
-      "` (io/sim/teach_command.hpp: press, settle, pick the\n" +
+      "` with [teach] force_bound_lb = " + format_number(cell.teach.force_bound_lb) +
+      ", tilt_deg = " + format_number(cell.teach.tilt_deg) + " (cell.toml)\n" +
+      "(io/sim/teach_command.hpp: press, settle, pick the\n" +
       "relieving motion by trial). Wrench: what the environment exerts on the peg, tool frame,\n" +
       "about the tip; pressing down gives fz > 0.";
   nnc::save_knowledge_base(kb, o.out, header);

@@ -74,6 +74,20 @@ TEST(LearningProfileFile, OriginalIsTheBriefVerbatim) {
   EXPECT_FALSE(p.exploration.enabled);
 }
 
+// The original's stop criteria are the thesis's (its operator stopped runs only after 105 and
+// 191 motions); rac keeps rac.toml's own cut-off.
+TEST(LearningProfileFile, OriginalSetsItsOwnStopCriteriaRacKeepsRacTomls) {
+  const auto dir = rac::test::source_dir() / "config";
+  const auto config = rac::cell::load_rac_config(dir / "rac.toml");
+  const auto original = rac::cell::load_profile(rac::cell::profile_path(dir, "original"));
+  const auto rac = rac::cell::load_profile(rac::cell::profile_path(dir, "rac"));
+  EXPECT_GE(rac::cell::with_profile(config.insertion, original).oscillation_steps, 105);
+  EXPECT_EQ(rac::cell::with_profile(config.insertion, rac).oscillation_steps,
+            config.insertion.oscillation_steps);
+  EXPECT_EQ(rac::cell::with_profile(config.insertion, rac).free_space_lb,
+            config.insertion.free_space_lb);
+}
+
 TEST(LearningProfileFile, BadProfilesAreRejected) {
   rac::test::TempDir d;
   const std::pair<const char*, const char*> cases[] = {

@@ -1,8 +1,10 @@
 // `cellsim teach`: the PKB formed in the simulated cell, read back in the NNC's format.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <sstream>
 
+#include "io/sim/cell_config.hpp"
 #include "io/sim/config_error.hpp"
 #include "io/sim/teach_command.hpp"
 #include "nnc/kb_file.hpp"
@@ -35,13 +37,30 @@ TEST(Teach, ChamferlessPartsGiveThe12PrimitivesAndThe4RimPairs) {
   const std::vector<std::string> expected{"Z-",  "Z+",  "X-",  "X+",  "Y-", "Y+", "Rx-", "Rx+",
                                           "Ry-", "Ry+", "Rz-", "Rz+", "X-", "X+", "Y-",  "Y+"};
   EXPECT_EQ(motions, expected);
-  // Each taught motion moves the way the environment pushes (the sign convention): the
-  // dominant component of the wall and tilt patterns has the motion's sign.
+  // Each taught motion of a contact case moves the way the environment pushes (the sign
+  // convention): the dominant component of the wall and twist patterns has the motion's sign.
+  // The free-space tilts (8.2.2) are the other way round: the load's weight tips the peg
+  // further, so its moment has the sign of the tilt and the rotation back is against it.
   for (std::size_t i = 2; i < 12; ++i) {
     const auto& p = kb.pairs()[i];
     const int component = static_cast<int>(p.motion) / 2;  // X± Y± Z± Rx± Ry± Rz± = fx..mz
     const bool plus = static_cast<int>(p.motion) % 2 == 0;
-    EXPECT_EQ(p.pattern[component] > 0.5, plus) << i;
+    const bool free_space_tilt = component == 3 || component == 4;
+    EXPECT_EQ(p.pattern[component] > 0.5, plus != free_space_tilt) << i;
+  }
+  // Pressed DOFs reach the teach bound (cell.toml [teach] force_bound_lb) and stay below the
+  // 15 lb limit; the tilts show only the weight's change (1.2 lb at 60 mm: < 1 lb·in).
+  const double bound = load_cell_config(rac::test::source_dir() / "config").teach.force_bound_lb;
+  for (std::size_t i = 1; i < 12; ++i) {
+    const auto& p = kb.pairs()[i];
+    const int component = static_cast<int>(p.motion) / 2;
+    const double value = std::abs(p.pattern[component] - 0.5) * 30.0;  // lb or lb·in
+    if (component == 3 || component == 4) {
+      EXPECT_LT(value, 1.0) << i;
+    } else {
+      EXPECT_GE(value, bound - 0.1) << i;
+      EXPECT_LT(value, 15.0) << i;
+    }
   }
 }
 

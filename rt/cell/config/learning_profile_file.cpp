@@ -1,6 +1,7 @@
 #include "rt/cell/config/learning_profile_file.hpp"
 
 #include "nnc/errors.hpp"
+#include "rt/cell/config/rac_config.hpp"
 
 namespace rac::cell {
 namespace {
@@ -77,6 +78,10 @@ CellProfile load_profile(const std::filesystem::path& file) {
   inc.reject_unknown_keys();
   read_guards(r.table("guards"), p.guards);
   read_exploration(r.table("exploration"), p.exploration);
+  TomlReader ins = r.table("insertion");
+  ins.integer("oscillation_steps", p.insertion.oscillation_steps, 4, 10000);
+  ins.number("free_space_lb", p.insertion.free_space_lb, 0.0, 5);
+  ins.reject_unknown_keys();
   r.reject_unknown_keys();
   try {
     nnc::validate(p.learning);
@@ -84,6 +89,14 @@ CellProfile load_profile(const std::filesystem::path& file) {
     throw ConfigError(file.string() + ": " + e.what());
   }
   return p;
+}
+
+InsertionConfig with_profile(InsertionConfig insertion, const CellProfile& profile) {
+  if (profile.insertion.oscillation_steps > 0)
+    insertion.oscillation_steps = profile.insertion.oscillation_steps;
+  if (profile.insertion.free_space_lb >= 0)
+    insertion.free_space_lb = profile.insertion.free_space_lb;
+  return insertion;
 }
 
 std::filesystem::path profile_path(const std::filesystem::path& config_dir,

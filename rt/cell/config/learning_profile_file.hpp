@@ -13,6 +13,7 @@
 //                lateral_before_lift lateral_after_lift twist_after_lift reject_reversal
 //                act_with_the_cue
 //   [exploration] enabled pitch_mm step_mm max_radius_mm contact_force_lb
+//   [insertion]  oscillation_steps free_space_lb   (optional: override rac.toml's [insertion])
 #include <filesystem>
 #include <string>
 
@@ -59,13 +60,26 @@ struct ExplorationConfig {
                                   // alone gives about mu = 0.3)
 };
 
+/// The stop criterion and free-space threshold a profile sets for itself; absent keys keep
+/// rac.toml's [insertion] values. `original` needs its own: the thesis's operator stopped a run
+/// only after 105 and 191 motions, so its oscillation window may be no tighter than that.
+struct ProfileInsertion {
+  int oscillation_steps = 0;  // 0: rac.toml's
+  double free_space_lb = -1;  // < 0: rac.toml's
+};
+
 struct CellProfile {
   std::string name;
   nnc::LearningProfile learning;
   nnc::MotionIncrements increments;
   LearningGuards guards;
   ExplorationConfig exploration;
+  ProfileInsertion insertion;
 };
+
+struct InsertionConfig;
+/// rac.toml's insertion settings with the profile's own [insertion] values applied.
+InsertionConfig with_profile(InsertionConfig insertion, const CellProfile& profile);
 
 /// Reads config/profiles/<name>.toml (or a path). @throw ConfigError with key and reason.
 CellProfile load_profile(const std::filesystem::path& file);

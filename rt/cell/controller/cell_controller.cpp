@@ -123,7 +123,7 @@ CellController::CellController(const RacConfig& config, CellProfile profile,
       clock_(*links_.clock),
       sampler_(links_.jr3, sampler_config(config.sensor, sampler_rate(config.sensor, clock_))),
       capture_(sampler_, clock_, capture_config(config.sensor, sampler_rate(config.sensor, clock_))),
-      pending_insertion_(config.insertion) {
+      pending_insertion_(with_profile(config.insertion, profile_)) {
   std::filesystem::create_directories(out_dir_);
   alter_ = std::make_unique<AlterScheduler>(alter_config(config.alter, config.alter.baud),
                                             links_.alter, clock_, commands_, completions_,
