@@ -7,7 +7,7 @@ function(rac_add_bench name)
 endfunction()
 
 rac_add_bench(rac-bench-channels SOURCES rt_core/bench_channels.cpp LIBS rac_rt_core)
-foreach(area nnc jr3 val sim cell)
+foreach(area nnc jr3 val sim cell desk)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()

@@ -31,9 +31,10 @@ endif()
 target_compile_definitions(rac_cell PRIVATE RAC_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 add_subdirectory(sampler)  # the 8 kHz JR3 sampler loop
 add_subdirectory(alter)    # the 28 ms ALTER scheduler
+add_subdirectory(desk)     # rac_desk: the browser view (rac run --desk)
 
 add_executable(rac app/rac_main.cpp app/campaign_command.cpp app/compare_command.cpp app/console_commands.cpp app/run_command.cpp)
-target_link_libraries(rac PRIVATE rac_cell CLI11::CLI11 rac_warnings)
+target_link_libraries(rac PRIVATE rac_cell rac_desk CLI11::CLI11 rac_warnings)
 
 add_executable(rac-latency tools/rac_latency.cpp)
 target_link_libraries(rac-latency PRIVATE rac_cell CLI11::CLI11 rac_warnings)

@@ -14,6 +14,8 @@
 #include "rt/cell/campaign/simulated_cell.hpp"
 #include "rt/cell/config/learning_profile_file.hpp"
 #include "rt/cell/config/rac_config.hpp"
+#include "rt/cell/desk/desk_server.hpp"
+#include "rt/cell/desk/desk_status.hpp"
 
 namespace rac::cell {
 namespace {
@@ -35,6 +37,20 @@ CellLinks hardware_links(const RacConfig& c, std::optional<jr3::MappedArea>& jr3
                    val::SerialLine::open({c.supervisor.device, c.supervisor.baud}), false};
 }
 
+// The desk's endpoint from --desk or [desk] listen, checked before anything starts; nullopt
+// when the desk is off. @throw desk::DeskError (a bad address, a non-loopback bind without a token)
+std::optional<desk::DeskEndpoint> desk_endpoint(const std::string& option, const DeskConfig& c,
+                                                const std::string& token) {
+  const std::string& listen = option.empty() ? c.listen : option;
+  if (listen.empty()) return std::nullopt;
+  auto endpoint = desk::parse_desk_endpoint(listen);
+  desk::check_bind_allowed(endpoint, token);
+  return endpoint;
+}
+
+// The desk's console identity in the command registry (real console clients count from 1).
+constexpr console::ClientId kDeskClient = ~console::ClientId{0};
+
 }  // namespace
 
 void RunCommand::add_to(CLI::App& app) {
@@ -46,6 +62,12 @@ void RunCommand::add_to(CLI::App& app) {
   sub_->add_option("--socket", socket_, "console socket path (default from rac.toml)");
   sub_->add_option("--profile", profile_, "learning profile (default: nnc.profile in rac.toml)");
   sub_->add_option("--out", out_dir_, "output directory (EKB, logs, console campaigns' reports)");
+  sub_->add_option("--desk", desk_,
+                   "serve the cell desk (browser view) on [ADDR:]PORT (127.0.0.1 when only a "
+                   "port; 0: any free port)");
+  sub_->add_option("--desk-token", desk_token_,
+                   "token the desk page needs for insert/campaign/reset (and any non-loopback "
+                   "bind)");
 }
 
 int RunCommand::run() {
@@ -53,6 +75,11 @@ int RunCommand::run() {
   try {
     const auto config_dir = find_config_dir(config_dir_);
     const RacConfig config = load_rac_config(config_dir / "rac.toml");
+    const std::string desk_token = desk_token_.empty() ? config.desk.token : desk_token_;
+    const auto desk_at = desk_endpoint(desk_, config.desk, desk_token);
+    // Outlives the controller: the drain and control threads call it until cell.stop().
+    std::unique_ptr<desk::DeskFeed> desk_feed;
+    if (desk_at) desk_feed = std::make_unique<desk::DeskFeed>();
     const CellProfile profile =
         load_profile(profile_path(config_dir, profile_.empty() ? config.nnc.profile : profile_));
     const nnc::KnowledgeBase kb =
@@ -97,12 +124,36 @@ int RunCommand::run() {
     cell.set_event_sink(
         [&server](const std::string& line) { server->publish_event("fault", line); });
     server->start();
+    // The desk's commands go through a registry of the same commands (one set of rules); the
+    // desk only decides which of them the page may send (desk_protocol.hpp).
+    console::CommandRegistry desk_registry;
+    std::unique_ptr<desk::DeskServer> desk_server;
+    if (desk_at) {
+      register_console_commands(desk_registry, cell, jobs, session);
+      desk::DeskServerConfig dc;
+      dc.endpoint = *desk_at;
+      dc.token = desk_token;
+      dc.limits.force_lb = config.sensor.force_limit_lb;
+      dc.limits.moment_lbin = config.sensor.moment_limit_lbin;
+      dc.limits.token_set = !desk_token.empty();
+      desk_server = std::make_unique<desk::DeskServer>(
+          dc, *desk_feed, desk::DeskAssets::load(desk::DeskAssets::find_www()),
+          desk::DeskHooks{[&cell] { return desk::status_message(cell); },
+                          [&desk_registry](std::span<const std::string> words) {
+                            return desk_registry.dispatch(words, kDeskClient);
+                          }});
+      cell.set_observer(desk_feed.get());
+      desk_server->start();
+      std::cout << "rac: desk on http://" << desk_at->address << ":" << desk_server->port() << "/"
+                << std::endl;
+    }
     std::cout << "rac: console on " << server->socket_path().string() << "; " << cell.status_line()
               << std::endl;
     int sig = 0;
     sigwait(&stop_signals, &sig);
     std::cout << "rac: signal " << sig << ", stopping" << std::endl;
     cell.set_event_sink({});
+    if (desk_server) desk_server->stop();
     jobs.request_stop();
     server->stop();
     cell.stop();

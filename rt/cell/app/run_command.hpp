@@ -3,7 +3,8 @@
 // the daemon. It builds the cell from config/rac.toml — the simulated cell when
 // sensor.source = "sim", the JR3 card and the serial lines otherwise — starts the loops and
 // serves the operator console until SIGINT or SIGTERM. Campaigns run from the console write
-// their reports under --out.
+// their reports under --out. With --desk [ADDR:]PORT it also serves the cell desk, a live view
+// in the browser (rt/cell/desk), and prints "rac: desk on http://ADDR:PORT/".
 #include <CLI/CLI.hpp>
 #include <string>
 
@@ -22,6 +23,8 @@ class RunCommand {
   std::string socket_;
   std::string profile_;
   std::string out_dir_ = "rac-out/daemon";
+  std::string desk_;        // --desk [ADDR:]PORT ("" = [desk] listen in rac.toml)
+  std::string desk_token_;  // --desk-token ("" = [desk] token)
 };
 
 }  // namespace rac::cell

@@ -97,6 +97,10 @@ RacConfig load_rac_config(const std::filesystem::path& file) {
   read_insertion(r.table("insertion"), c.insertion);
   read_nnc(r.table("nnc"), c.nnc);
   read_console(r.table("console"), c.console);
+  TomlReader d = r.table("desk");
+  d.text("listen", c.desk.listen);
+  d.text("token", c.desk.token);
+  d.reject_unknown_keys();
   TomlReader t = r.table("telemetry");
   t.text("dir", c.telemetry.dir);
   t.reject_unknown_keys();

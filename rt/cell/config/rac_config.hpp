@@ -70,6 +70,12 @@ struct ConsoleConfig {
   std::string token;
 };
 
+/// The cell desk (rt/cell/desk): a read-only browser view, off unless `listen` is set.
+struct DeskConfig {
+  std::string listen;  // "" = off; "[ADDR:]PORT" (127.0.0.1 when only a port)
+  std::string token;   // needed for insert/campaign/reset from the page, and any non-loopback bind
+};
+
 struct TelemetryConfig {
   std::string dir = "rac-out";
 };
@@ -82,6 +88,7 @@ struct RacConfig {
   InsertionConfig insertion;
   NncConfig nnc;
   ConsoleConfig console;
+  DeskConfig desk;
   TelemetryConfig telemetry;
 };
 

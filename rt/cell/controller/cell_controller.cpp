@@ -212,6 +212,7 @@ void CellController::log_event(const std::string& line) {
   }
   spdlog::info("{}", line);
   if (sink) sink(line);
+  if (auto* o = observer_.load(std::memory_order_acquire)) o->on_event(line);
 }
 
 std::vector<std::string> CellController::faults() const {
@@ -224,7 +225,10 @@ void CellController::drain_loop() {
   // activation once (a new activation has a new first trip time), not every trip.
   std::array<std::optional<rt::Nanos>, kSafetyCauseCount> logged{};
   while (!drain_stop_.load(std::memory_order_acquire)) {
-    while (sampler_.telemetry().try_pop()) ++telemetry_samples_;
+    while (const auto sample = sampler_.telemetry().try_pop()) {
+      ++telemetry_samples_;
+      if (auto* o = observer_.load(std::memory_order_acquire)) o->on_sample(*sample);
+    }
     while (auto e = link_events_.try_pop()) {
       if (e->kind != LinkEventKind::kClamped) log_event(event_text(*e));
     }
@@ -415,11 +419,13 @@ InsertionReport CellController::insert(const InsertionPlan& plan, int index) {
   if (!safety_.motion_allowed()) {
     failed.result = result_for(safety_);
     failed.comment = "safe state before the insertion: " + safety_.describe_active();
+    if (auto* o = observer_.load(std::memory_order_acquire)) o->on_insertion(failed);
     return failed;
   }
   if (!start_alter_session(plan)) {
     failed.result = "alter_abort";
     failed.comment = "the ALTER session did not start";
+    if (auto* o = observer_.load(std::memory_order_acquire)) o->on_insertion(failed);
     return failed;
   }
   InsertionConfig insertion;
@@ -440,7 +446,10 @@ InsertionReport CellController::insert(const InsertionPlan& plan, int index) {
                        [this](const nnc::KnowledgeBase& kb) { return save_ekb(kb); },
                        &biased_before_,
                        &predict_time_,
-                       &retrain_time_};
+                       &retrain_time_,
+                       [this](const StepView& v) {
+                         if (auto* o = observer_.load(std::memory_order_acquire)) o->on_step(v);
+                       }};
   // Insertion-wide faults (drift) act before the procedure's free-space bias, which then
   // sees them against the last insertion's.
   for (const auto& spec : take_faults(index, std::nullopt)) fire_fault(spec);
@@ -449,6 +458,7 @@ InsertionReport CellController::insert(const InsertionPlan& plan, int index) {
   discard_unsent_motion();
   insertions_run_.store(true, std::memory_order_release);
   refresh_status();
+  if (auto* o = observer_.load(std::memory_order_acquire)) o->on_insertion(report);
   return report;
 }
 

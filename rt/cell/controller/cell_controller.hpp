@@ -41,6 +41,7 @@
 #include "rt/cell/controller/sampler_sensor_port.hpp"
 #include "rt/cell/controller/sampler_thread.hpp"
 #include "rt/cell/faults/inject_spec.hpp"
+#include "rt/cell/insertion/insertion_procedure.hpp"
 #include "rt/cell/safety/safety.hpp"
 #include "rt/cell/sampler/sampler.hpp"
 #include "rt/cell/sampler/steady_state_capture.hpp"
@@ -63,6 +64,19 @@ struct RtStatus {
   rt::SetupReport sampler;
   rt::SetupReport alter;
   [[nodiscard]] bool sched_fifo() const { return sampler.realtime() && alter.realtime(); }
+};
+
+/// What a live view (the desk, rt/cell/desk) sees of the cell. Every call must return within
+/// microseconds and never block on a peer: on_sample runs on the drain thread for every
+/// telemetry sample (no allocation, no lock), on_event on whichever thread logs an event,
+/// on_step and on_insertion on the control thread.
+class CellObserver {
+ public:
+  virtual ~CellObserver() = default;
+  virtual void on_sample(const WrenchSample& sample) noexcept = 0;
+  virtual void on_event(const std::string& line) = 0;
+  virtual void on_step(const StepView& step) = 0;
+  virtual void on_insertion(const InsertionReport& report) = 0;
 };
 
 class CellController {
@@ -125,6 +139,8 @@ class CellController {
   [[nodiscard]] std::vector<std::string> faults() const;
   /// Called (on the drain thread) for every new event line: the console's EVENT broadcast.
   void set_event_sink(std::function<void(const std::string&)> sink);
+  /// The live view's tap (nullptr: none). Not owned; it must outlive its registration.
+  void set_observer(CellObserver* observer) noexcept { observer_.store(observer); }
 
   Safety& safety() noexcept { return safety_; }
   nnc::NncController& nnc() noexcept { return *nnc_; }
@@ -190,6 +206,7 @@ class CellController {
   std::vector<std::string> events_;
   std::function<void(const std::string&)> event_sink_;
   std::uint64_t telemetry_samples_ = 0;  // drain thread
+  std::atomic<CellObserver*> observer_{nullptr};
 };
 
 }  // namespace rac::cell

@@ -12,6 +12,7 @@
 // ports (settle on the cell's clock, ALTER confirmations). It allocates (traces), which is
 // fine off the real-time threads.
 #include <functional>
+#include <string_view>
 
 #include "nnc/controller.hpp"
 #include "rt/cell/campaign/campaign_plan.hpp"
@@ -25,6 +26,16 @@
 #include "rt/core/latency_histogram.hpp"
 
 namespace rac::cell {
+
+/// One finished step as an observer sees it (the desk's live insertion view).
+struct StepView {
+  int insertion = 0;
+  const StepTrace& trace;
+  std::string_view source;  // who chose the motion: nnc, rule, explore, twist, ...
+  double depth_mm = 0;
+  bool learnt = false;
+  const nnc::KnowledgeBase& kb;
+};
 
 struct ProcedureContext {
   const InsertionConfig& insertion;
@@ -46,6 +57,8 @@ struct ProcedureContext {
   /// Per-call NNC timing (real time), when given: predict, and retrain after a learnt pair.
   rt::LatencyHistogram* predict_time = nullptr;
   rt::LatencyHistogram* retrain_time = nullptr;
+  /// Called after every step, when given (must return quickly: the insertion waits).
+  std::function<void(const StepView&)> after_step = {};
 };
 
 /// A report for insertion `index` of `plan` that names it and has not run yet (result "stopped").

@@ -1,0 +1,15 @@
+# rac_desk: the cell desk, a live browser view of the cell served by the daemon (issue 18).
+# Boost.Beast is compiled in desk_server.cpp only.
+add_library(rac_desk STATIC
+  desk_assets.cpp
+  desk_endpoint.cpp
+  desk_feed.cpp
+  desk_protocol.cpp
+  desk_server.cpp
+  desk_status.cpp
+)
+target_include_directories(rac_desk PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(rac_desk PUBLIC rac_cell rac_io_console Boost::boost
+                               PRIVATE nlohmann_json::nlohmann_json spdlog::spdlog rac_warnings)
+target_compile_definitions(rac_desk PRIVATE RAC_SOURCE_DESK_WWW="${CMAKE_CURRENT_SOURCE_DIR}/www")
+install(DIRECTORY www DESTINATION share/rac/desk)
