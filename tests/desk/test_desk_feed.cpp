@@ -2,12 +2,15 @@
 // survives; no allocation on the drain thread's call), the listen address and the token rules.
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "rt/cell/config/rac_config.hpp"
 #include "rt/cell/desk/desk_endpoint.hpp"
 #include "rt/cell/desk/desk_feed.hpp"
 #include "rt/cell/desk/desk_protocol.hpp"
 #include "tests/support/alloc_counter.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace {
 
@@ -126,6 +129,26 @@ TEST(DeskCommands, StopAndEstopNeedNoTokenInsertCampaignResetNeedTheRightOne) {
       token);
   ASSERT_TRUE(other);
   EXPECT_NE(other->find("not available from the desk"), std::string::npos);
+}
+
+TEST(DeskConfig, TheDeskSectionIsReadAndAShortTokenIsRefusedNamingTheKey) {
+  rac::test::TempDir dir;
+  const auto file = dir / "rac.toml";
+  std::ofstream(file) << "[desk]\nlisten = \"127.0.0.1:8080\"\ntoken = \"0123456789abcdef\"\n";
+  const auto c = rac::cell::load_rac_config(file);
+  EXPECT_EQ(c.desk.listen, "127.0.0.1:8080");
+  EXPECT_EQ(c.desk.token, "0123456789abcdef");
+  std::ofstream(file) << "[desk]\ntoken = \"short\"\n";
+  try {
+    (void)rac::cell::load_rac_config(file);
+    ADD_FAILURE();
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("desk.token: a desk token needs at least 16"),
+              std::string::npos)
+        << e.what();
+  }
+  std::ofstream(file) << "[desk]\nport = 80\n";
+  EXPECT_THROW((void)rac::cell::load_rac_config(file), std::exception);
 }
 
 TEST(DeskCommands, MalformedFramesAreRefusedSayingWhy) {

@@ -101,6 +101,9 @@ RacConfig load_rac_config(const std::filesystem::path& file) {
   d.text("listen", c.desk.listen);
   d.text("token", c.desk.token);
   d.reject_unknown_keys();
+  if (!c.desk.token.empty() && c.desk.token.size() < 16) {
+    d.fail("token", "a desk token needs at least 16 characters");
+  }
   TomlReader t = r.table("telemetry");
   t.text("dir", c.telemetry.dir);
   t.reject_unknown_keys();
