@@ -25,6 +25,7 @@ namespace {
 
 using namespace std::chrono_literals;
 using nlohmann::json;
+using nlohmann::literals::operator""_json_pointer;
 using rac::test::TempDir;
 using rac::test::desk::DeskDaemon;
 using rac::test::desk::WsClient;
@@ -118,15 +119,17 @@ class PageSession {
   }
 
   json evaluate(const std::string& expression) {
+    // An error (the page still loading, say) has no value: the caller asks again.
     const auto r = call("Runtime.evaluate", {{"expression", expression}, {"returnByValue", true}});
-    return r["result"]["result"]["value"];
+    return r.value("/result/result/value"_json_pointer, json());
   }
 
   void screenshot(const std::filesystem::path& file) {
     const auto r =
         call("Page.captureScreenshot", {{"format", "png"}, {"captureBeyondViewport", true}});
-    std::ofstream(file, std::ios::binary)
-        << rac::test::desk::base64_decode(r["result"]["data"].get<std::string>());
+    const auto data = r.value("/result/data"_json_pointer, std::string());
+    if (data.empty()) throw std::runtime_error("DevTools: no screenshot: " + r.dump());
+    std::ofstream(file, std::ios::binary) << rac::test::desk::base64_decode(data);
   }
 
  private:
@@ -168,8 +171,11 @@ TEST(DeskBrowser, ThePageShowsTheWrenchChangingAndTheCampaignRowAppearing) {
   page_path = page_path.substr(page_path.find("/devtools/"));
   PageSession page(devtools, page_path);
 
-  auto dom = [&] { return json::parse(page.evaluate(kReadDom).get<std::string>()); };
-  json seen;
+  json seen = {{"conn", ""}, {"updates", 0}};
+  auto dom = [&] {  // the page's state now, or what was seen last when it cannot say
+    const auto v = page.evaluate(kReadDom);
+    return v.is_string() ? json::parse(v.get<std::string>()) : seen;
+  };
   const auto live_by = std::chrono::steady_clock::now() + 60s;
   do {
     std::this_thread::sleep_for(200ms);
