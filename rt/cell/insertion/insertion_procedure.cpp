@@ -279,8 +279,9 @@ InsertionReport run_insertion(ProcedureContext& ctx, const InsertionPlan& plan, 
     }
     rep.steps.push_back(trace);
     if (ctx.after_step) {
-      ctx.after_step({index, trace, source, depth_of(run.start, run.pose, ctx.insertion.start_height_mm),
-                      outcome.learnt, ctx.nnc.knowledge_base()});
+      ctx.after_step({index, trace, source,
+                      depth_of(run.start, run.pose, ctx.insertion.start_height_mm), outcome.learnt,
+                      ctx.nnc.knowledge_base()});
     }
     if (outcome.selection.decision == nnc::Decision::kErrorRecovery) {
       // BRIEF: F >= F_limit: stop, alert, reposition.
