@@ -97,6 +97,13 @@ RacConfig load_rac_config(const std::filesystem::path& file) {
   read_insertion(r.table("insertion"), c.insertion);
   read_nnc(r.table("nnc"), c.nnc);
   read_console(r.table("console"), c.console);
+  TomlReader d = r.table("desk");
+  d.text("listen", c.desk.listen);
+  d.text("token", c.desk.token);
+  d.reject_unknown_keys();
+  if (!c.desk.token.empty() && c.desk.token.size() < 16) {
+    d.fail("token", "a desk token needs at least 16 characters");
+  }
   TomlReader t = r.table("telemetry");
   t.text("dir", c.telemetry.dir);
   t.reject_unknown_keys();
