@@ -60,6 +60,9 @@ void check_counts(const CommandSpec& spec) {
                        std::to_string(spec.min_args) + " > max_args " +
                        std::to_string(spec.max_args));
   }
+  if (spec.emergency && spec.name.find(' ') != std::string::npos) {
+    throw ConsoleError("console command '" + spec.name + "': an emergency command is one word");
+  }
   if (spec.args.empty() && spec.max_args > 0) {
     throw ConsoleError("console command '" + spec.name + "': takes arguments but names none");
   }
@@ -170,6 +173,32 @@ void CommandRegistry::add_simple(std::string name, std::string summary, Handler 
                   .max_args = 0,
                   .summary = std::move(summary),
                   .handler = std::move(handler)});
+}
+
+void CommandRegistry::add_emergency(std::string name, std::string summary, Handler handler) {
+  add(CommandSpec{.name = std::move(name),
+                  .args = {},
+                  .min_args = 0,
+                  .max_args = 0,
+                  .summary = std::move(summary),
+                  .handler = std::move(handler),
+                  .emergency = true});
+}
+
+bool CommandRegistry::is_emergency(std::span<const std::string> words) const {
+  if (words.empty()) return false;
+  const CommandSpec* spec = find(words.front());
+  return spec != nullptr && spec->emergency;
+}
+
+std::string CommandRegistry::emergency_names() const {
+  std::string names;
+  for (const auto& [name, spec] : commands_) {
+    if (!spec.emergency) continue;
+    if (!names.empty()) names += ' ';
+    names += name;
+  }
+  return names;
 }
 
 const CommandSpec* CommandRegistry::find(std::string_view name) const {

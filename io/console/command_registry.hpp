@@ -76,6 +76,9 @@ struct CommandSpec {
   std::size_t max_args = 0;  ///< must be >= min_args and, when args is empty, 0
   std::string summary;       ///< one line: what the command does
   Handler handler;
+  /// Served on the reserved path too: a client over its kind's limit may still send it (stop,
+  /// estop), so no number of other clients can keep it from the cell. One-word commands only.
+  bool emergency = false;
 };
 
 class CommandRegistry {
@@ -88,6 +91,13 @@ class CommandRegistry {
 
   /// Shorthand for a command with no arguments.
   void add_simple(std::string name, std::string summary, Handler handler);
+  /// Shorthand for an emergency command with no arguments (CommandSpec::emergency).
+  void add_emergency(std::string name, std::string summary, Handler handler);
+
+  /// True when `words` (a tokenised line) names an emergency command.
+  [[nodiscard]] bool is_emergency(std::span<const std::string> words) const;
+  /// The emergency commands' names, " "-separated ("estop stop"), for the busy banner.
+  [[nodiscard]] std::string emergency_names() const;
 
   /// Resolve `words` (a tokenised line) and run the command, or return the ERR reply that says
   /// why not (unknown-command, bad-arguments). Exceptions from the handler become ERR failed.

@@ -45,6 +45,11 @@ void check_token(const std::string& token) {
 
 void check_config(const ServerConfig& config) {
   if (config.max_clients == 0) throw ConsoleError("console max_clients: must be at least 1");
+  if (config.max_emergency == 0) throw ConsoleError("console max_emergency: must be at least 1");
+  if (config.emergency_timeout <= 0) {
+    throw ConsoleError("console emergency_timeout: must be > 0 ns");
+  }
+  if (config.idle_timeout <= 0) throw ConsoleError("console idle_timeout: must be > 0 ns");
   if (config.max_output_bytes < 2 * kMaxReplyBytes) {
     throw ConsoleError("console max_output_bytes: " + std::to_string(config.max_output_bytes) +
                        " is below the minimum " + std::to_string(2 * kMaxReplyBytes));
@@ -55,6 +60,9 @@ void check_config(const ServerConfig& config) {
     check_token(config.tcp->token);
     if (config.tcp->auth_timeout <= 0) {
       throw ConsoleError("console tcp.auth_timeout: must be > 0 ns");
+    }
+    if (config.tcp->max_clients == 0 || config.tcp->max_unauthenticated == 0) {
+      throw ConsoleError("console tcp.max_clients and tcp.max_unauthenticated: must be >= 1");
     }
   }
 }
@@ -131,33 +139,26 @@ void ConsoleServer::Impl::open_tcp() {
 
 template <class Acceptor>
 void ConsoleServer::Impl::accept_next(Acceptor& acceptor, bool needs_auth) {
-  acceptor.async_accept([this, &acceptor, needs_auth](
-                            const boost::system::error_code& ec,
-                            typename Acceptor::protocol_type::socket socket) {
-    if (ec == asio::error::operation_aborted) return;
-    if (!ec) {
-      std::string peer;
-      if constexpr (std::is_same_v<decltype(socket), UnixSocket>) {
-        peer = unix_peer(socket);
-      } else {
-        peer = tcp_peer(socket);
-      }
-      const bool full = core.sessions.size() >= core.config.max_clients;
-      auto session = make_session(core, std::move(socket), std::move(peer), needs_auth);
-      core.add(session);
-      core.log("console: client " + std::to_string(session->id()) + " connected" +
-               (full ? ", refused: too many clients" : ""));
-      std::optional<Reply> refusal;
-      if (full) {
-        refusal = Reply::error(
-            ErrorCode::kBusy, "too many clients (" + std::to_string(core.config.max_clients) + ")");
-      }
-      session->start(refusal);
-    } else {
-      core.log("console: accept failed: " + ec.message());
-    }
-    accept_next(acceptor, needs_auth);
-  });
+  acceptor.async_accept(
+      [this, &acceptor, needs_auth](const boost::system::error_code& ec,
+                                    typename Acceptor::protocol_type::socket socket) {
+        if (ec == asio::error::operation_aborted) return;
+        if (!ec) {
+          std::string peer;
+          if constexpr (std::is_same_v<decltype(socket), UnixSocket>) {
+            peer = unix_peer(socket);
+          } else {
+            peer = tcp_peer(socket);
+          }
+          auto session = make_session(core, std::move(socket), std::move(peer), needs_auth);
+          core.add(session);
+          core.log("console: client " + std::to_string(session->id()) + " connected");
+          session->start();  // admits it by its kind's limit (session.hpp)
+        } else {
+          core.log("console: accept failed: " + ec.message());
+        }
+        accept_next(acceptor, needs_auth);
+      });
 }
 
 void ConsoleServer::Impl::close_listeners() noexcept {

@@ -45,6 +45,11 @@ struct TcpListenerConfig {
   /// A TCP client that has not authenticated this long after connecting [ns] is told
   /// "ERR unauthorised" and closed, so silent connections cannot hold client slots. > 0.
   rt::Nanos auth_timeout = 10 * rt::kNanosPerSecond;
+  /// TCP connections waiting for their auth line at once; one more is told "ERR busy" and
+  /// closed. They have their own limit, so they never take a local operator's slot. >= 1.
+  std::size_t max_unauthenticated = 4;
+  /// Authenticated TCP clients served at once (their own limit, beside max_clients). >= 1.
+  std::size_t max_clients = 4;
 };
 
 inline constexpr std::size_t kMinTokenBytes = 16;
@@ -55,8 +60,22 @@ struct ServerConfig {
   std::filesystem::path socket_path = default_socket_path();
   std::optional<TcpListenerConfig> tcp;
   std::string name = "rac";  ///< shown in the banner
-  /// Connections served at once; one more is told "ERR busy" and closed.
+  /// Local operator clients (Unix socket) served at once. A client over its kind's limit
+  /// (this, or TcpListenerConfig::max_clients) is not simply refused: it gets the reserved
+  /// path below.
   std::size_t max_clients = 16;
+  /// The reserved path, so stop and e-stop always get through: a client over its kind's limit
+  /// is greeted with a banner ending "busy: only <emergency commands>" and may send only the
+  /// registry's emergency commands (CommandSpec::emergency) and quit, for emergency_timeout.
+  /// At most max_emergency such connections at once; when they are all taken, the oldest one
+  /// that has sent nothing is closed to make room, so connections that only sit there cannot
+  /// starve it (one that floods connections still competes). >= 1.
+  std::size_t max_emergency = 8;
+  rt::Nanos emergency_timeout = 5 * rt::kNanosPerSecond;  ///< > 0
+  /// A served client that sends no line this long [ns] is told "ERR not-allowed idle ..." and
+  /// closed, so silent connections cannot hold operator slots for ever. A client with a
+  /// subscription is exempt: it is waiting for events (e.g. rac-console --wait). > 0.
+  rt::Nanos idle_timeout = 15 * 60 * rt::kNanosPerSecond;
   /// Bytes queued for one client that it has not read yet [bytes]; >= 2 * kMaxReplyBytes.
   std::size_t max_output_bytes = std::size_t{256} * 1024;
   /// A handler that runs longer than this [ns] (measured on rt::real_clock()) is logged with

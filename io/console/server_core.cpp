@@ -38,6 +38,26 @@ void ServerCore::close_all() {
   for (const auto& session : all) session->close("closed by server shutdown");
 }
 
+std::size_t ServerCore::count(bool remote, Admission admission) const {
+  std::size_t n = 0;
+  for (const auto& [id, session] : sessions) n += session->counts_as(remote, admission) ? 1 : 0;
+  return n;
+}
+
+bool ServerCore::make_emergency_room() {
+  const std::size_t taken =
+      count(false, Admission::kEmergency) + count(true, Admission::kEmergency);
+  if (taken < config.max_emergency) return true;
+  for (const auto& [id, session] : sessions) {  // id order: the oldest first
+    if (session->is_silent_emergency()) {
+      const auto victim = session;  // refuse() may erase it from `sessions`
+      victim->refuse("closed to make room on the reserved path (it sent nothing)");
+      return true;
+    }
+  }
+  return false;
+}
+
 void ServerCore::broadcast(const std::string& topic, const std::string& line) {
   // Copy first: delivering may disconnect a client, which edits `sessions`.
   std::vector<std::shared_ptr<Session>> targets;

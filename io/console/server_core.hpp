@@ -4,6 +4,7 @@
 // io itself (post() is thread-safe).
 #include <atomic>
 #include <boost/asio/io_context.hpp>
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <string_view>
@@ -14,6 +15,7 @@
 namespace rac::console {
 
 class Session;
+enum class Admission : std::uint8_t;
 
 struct ServerCore {
   ServerCore(ServerConfig config_in, CommandRegistry registry_in)
@@ -23,6 +25,11 @@ struct ServerCore {
   void add(const std::shared_ptr<Session>& session);
   void remove(ClientId id);
   void close_all();
+  /// Open sessions of this kind (remote: TCP) standing as `admission`.
+  [[nodiscard]] std::size_t count(bool remote, Admission admission) const;
+  /// Make room for one more reserved-path connection: true when there is room, after closing
+  /// the oldest silent one if every place was taken; false when all are in use.
+  [[nodiscard]] bool make_emergency_room();
   /// Deliver an already formatted event line to every subscriber of `topic`.
   void broadcast(const std::string& topic, const std::string& line);
 

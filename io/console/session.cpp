@@ -21,6 +21,8 @@ bool token_matches(std::string_view given, std::string_view expected) noexcept {
   return diff == 0;
 }
 
+std::string whole_millis(rt::Nanos ns) { return std::to_string(ns / rt::kNanosPerMilli); }
+
 std::string cut_to_reply_limit(std::string line) {
   static constexpr std::string_view kMark = " ...(cut)";
   if (line.size() > kMaxReplyBytes) {
@@ -55,10 +57,10 @@ class SocketSession final : public Session {
   }
   // Asio's timer is the server thread's only timer; it measures the same CLOCK_MONOTONIC as
   // rt::RealClock.
-  void start_auth_timer(rt::Nanos timeout) override {
+  void arm_timer(rt::Nanos timeout) override {
     auth_timer_.expires_after(std::chrono::nanoseconds(timeout));
     auth_timer_.async_wait([self = shared_from_this()](const boost::system::error_code& ec) {
-      static_cast<SocketSession&>(*self).on_auth_deadline(ec);
+      static_cast<SocketSession&>(*self).on_timer(ec);
     });
   }
   void close_socket() noexcept override {
@@ -75,24 +77,96 @@ class SocketSession final : public Session {
 }  // namespace
 
 Session::Session(ServerCore& core, ClientId id, std::string peer, bool needs_auth)
-    : core_(core), id_(id), peer_(std::move(peer)), authenticated_(!needs_auth) {}
+    : core_(core),
+      id_(id),
+      peer_(std::move(peer)),
+      remote_(needs_auth),
+      authenticated_(!needs_auth) {}
 
-void Session::start(const std::optional<Reply>& refusal) {
-  if (refusal) {
-    deliver(format_reply(*refusal));
-    close_after_flush();
+void Session::start() {
+  if (!authenticated_) {
+    const std::size_t limit = core_.config.tcp->max_unauthenticated;
+    if (core_.count(true, Admission::kPending) > limit) {  // this one counts too
+      refuse("too many connections waiting to authenticate (" + std::to_string(limit) + ")");
+      return;
+    }
+    deliver(format_banner(core_.config.name, true));
+    arm_timer(core_.config.tcp->auth_timeout);
+    read_more();
     return;
   }
-  deliver(format_banner(core_.config.name, !authenticated_));
-  if (!authenticated_) start_auth_timer(core_.config.tcp->auth_timeout);
+  const auto busy_note = admit();
+  if (!busy_note) return;
+  deliver(format_banner(core_.config.name, false) + *busy_note);
   read_more();
 }
 
-void Session::on_auth_deadline(const boost::system::error_code& ec) {
-  if (ec || authenticated_ || closing_ || closed_) return;
+std::optional<std::string> Session::admit() {
+  const std::size_t limit = remote_ ? core_.config.tcp->max_clients : core_.config.max_clients;
+  last_line_ = rt::real_clock().now();
+  if (core_.count(remote_, Admission::kServed) < limit) {
+    admission_ = Admission::kServed;
+    arm_timer(core_.config.idle_timeout);
+    return std::string();
+  }
+  const std::string too_many = "too many " + std::string(remote_ ? "tcp" : "local") + " clients (" +
+                               std::to_string(limit) + ")";
+  if (!core_.make_emergency_room()) {
+    refuse(too_many + " and every reserved connection is in use");
+    return std::nullopt;
+  }
+  admission_ = Admission::kEmergency;
+  core_.log("console: client " + std::to_string(id_) + " (" + peer_ + ") " + too_many +
+            ": reserved path");
+  arm_timer(core_.config.emergency_timeout);
+  return "; busy: " + too_many + ", only " + core_.registry.emergency_names() + " and quit";
+}
+
+bool Session::counts_as(bool remote, Admission admission) const noexcept {
+  return !closing_ && !closed_ && remote_ == remote && admission_ == admission;
+}
+
+bool Session::is_silent_emergency() const noexcept {
+  return !closing_ && !closed_ && admission_ == Admission::kEmergency && !sent_line_;
+}
+
+void Session::refuse(std::string_view why) {
   core_.log("console: client " + std::to_string(id_) + " (" + peer_ +
-            ") refused: no auth line in time");
-  deliver(format_reply(Reply::error(ErrorCode::kUnauthorised, "no 'auth <token>' line in time")));
+            ") refused: " + std::string(why));
+  deliver(format_reply(Reply::error(ErrorCode::kBusy, std::string(why))));
+  close_after_flush();
+}
+
+void Session::on_timer(const boost::system::error_code& ec) {
+  if (ec || closing_ || closed_) return;
+  if (!authenticated_) {
+    core_.log("console: client " + std::to_string(id_) + " (" + peer_ +
+              ") refused: no auth line in time");
+    deliver(format_reply(Reply::error(ErrorCode::kUnauthorised, "no 'auth <token>' line in time")));
+    close_after_flush();
+  } else if (admission_ == Admission::kEmergency) {
+    refuse("reserved connection closed after " + whole_millis(core_.config.emergency_timeout) +
+           " ms");
+  } else {
+    on_idle_check();
+  }
+}
+
+void Session::on_idle_check() {
+  const rt::Nanos idle_limit = core_.config.idle_timeout;
+  if (all_topics_ || !topics_.empty()) {  // a subscriber waits for events: not idle
+    arm_timer(idle_limit);
+    return;
+  }
+  const rt::Nanos idle = rt::real_clock().now() - last_line_;
+  if (idle < idle_limit) {
+    arm_timer(idle_limit - idle);
+    return;
+  }
+  const std::string why =
+      "idle for " + whole_millis(idle) + " ms (limit " + whole_millis(idle_limit) + " ms); closed";
+  core_.log("console: client " + std::to_string(id_) + " (" + peer_ + ") " + why);
+  deliver(format_reply(Reply::error(ErrorCode::kNotAllowed, why)));
   close_after_flush();
 }
 
@@ -114,6 +188,8 @@ void Session::on_read(const boost::system::error_code& ec, std::size_t bytes) {
 
 bool Session::on_line(const FramedLine& line) {
   if (closing_ || closed_) return false;
+  sent_line_ = true;
+  last_line_ = rt::real_clock().now();
   const auto reply = answer(line);
   if (reply) deliver(format_reply(*reply));
   // Before authentication the only acceptable line is "auth <token>": a bad one ends it.
@@ -132,6 +208,7 @@ std::optional<Reply> Session::answer(const FramedLine& line) {
   Tokens tokens = tokenise(line.text);
   if (!tokens.ok()) return Reply::error(ErrorCode::kBadArguments, tokens.error);
   if (!authenticated_) return answer_unauthenticated(tokens.words);
+  if (admission_ == Admission::kEmergency) return answer_emergency(tokens.words);
   if (CommandRegistry::is_reserved(tokens.words.front())) return answer_builtin(tokens.words);
   return timed_dispatch(tokens.words);
 }
@@ -155,7 +232,9 @@ std::optional<Reply> Session::answer_unauthenticated(const std::vector<std::stri
   if (words.size() == 2 && words[0] == "auth" && token_matches(words[1], expected)) {
     authenticated_ = true;
     core_.log("console: client " + std::to_string(id_) + " (" + peer_ + ") authenticated");
-    return Reply::success("authenticated");
+    const auto busy_note = admit();
+    if (!busy_note) return std::nullopt;
+    return Reply::success("authenticated" + *busy_note);
   }
   const bool tried = !words.empty() && words[0] == "auth";
   core_.log("console: client " + std::to_string(id_) + " (" + peer_ +
@@ -164,6 +243,13 @@ std::optional<Reply> Session::answer_unauthenticated(const std::vector<std::stri
       Reply::error(ErrorCode::kUnauthorised, tried ? "wrong token" : "send 'auth <token>' first")));
   close_after_flush();
   return std::nullopt;
+}
+
+std::optional<Reply> Session::answer_emergency(const std::vector<std::string>& words) {
+  if (words.front() == "quit") return answer_builtin(words);
+  if (core_.registry.is_emergency(words)) return timed_dispatch(words);
+  return Reply::error(ErrorCode::kBusy, "too many clients: this reserved connection takes only " +
+                                            core_.registry.emergency_names() + " and quit");
 }
 
 std::optional<Reply> Session::answer_builtin(const std::vector<std::string>& words) {

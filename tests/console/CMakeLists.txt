@@ -9,7 +9,7 @@ rac_add_gtest(rac_test_console_protocol
 
 rac_add_gtest(rac_test_console_server
   SOURCES test_console_server.cpp test_console_slow_clients.cpp test_console_socket_file.cpp
-          test_console_tcp.cpp
+          test_console_tcp.cpp test_console_reserved_path.cpp
   LIBS rac_test_console_fixture LABELS integration)
 
 rac_add_gtest(rac_test_rac_console

@@ -43,6 +43,10 @@ CommandRegistry make_test_registry(TestCell& cell) {
   CommandRegistry registry;
   registry.add_simple("status", "print the state",
                       [](const CommandCall&) { return Reply::success("state=idle"); });
+  registry.add_emergency("estop", "safe state now", [&cell](const CommandCall&) {
+    ++cell.estop_calls;
+    return Reply::success("safe state");
+  });
   registry.add({.name = "place",
                 .args = {{"dx", number_in(-50, 50)},
                          {"dy", number_in(-50, 50)},

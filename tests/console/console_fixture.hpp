@@ -35,6 +35,7 @@ class LogCapture {
 struct TestCell {
   std::atomic<int> place_calls{0};
   std::atomic<int> learn_calls{0};
+  std::atomic<int> estop_calls{0};
   void release_slow();
   std::mutex slow_mutex;
   std::condition_variable_any slow_released;
@@ -42,9 +43,9 @@ struct TestCell {
   std::unique_ptr<JobRunner> jobs;
 };
 
-/// status, place dx dy drz, learn on|off|start|stop, kb load|save FILE, kb show, echo [word..],
-/// boom (throws), multiline (returns text with a newline), slow (job until release_slow),
-/// tick (job that ends at once).
+/// status, estop (an emergency command), place dx dy drz, learn on|off|start|stop, kb load|save
+/// FILE, kb show, echo [word..], boom (throws), multiline (returns text with a newline), slow (job
+/// until release_slow), tick (job that ends at once).
 [[nodiscard]] CommandRegistry make_test_registry(TestCell& cell);
 
 /// A running server on <TempDir>/console.sock with the test registry, logging into `log`.

@@ -177,8 +177,11 @@ TEST(ConsoleServerLimits, TellsTheClientOverTheLimitItIsBusy) {
   auto first = greeted(cell_server.socket);
   auto second = greeted(cell_server.socket);
   auto third = ClientConnection::connect_unix(cell_server.socket);
-  EXPECT_EQ(third.read_line(), "ERR busy too many clients (2)");
-  EXPECT_FALSE(third.read_line());
+  EXPECT_NE(third.read_line().value_or("").find("busy: too many local clients (2), only estop"),
+            std::string::npos);
+  EXPECT_EQ(ask(third, "status"),
+            "ERR busy too many clients: this reserved connection takes only estop and quit");
+  EXPECT_EQ(ask(third, "quit"), "OK bye");
   EXPECT_EQ(ask(first, "quit"), "OK bye");
   ASSERT_TRUE(cell_server.log.wait_for("client 1 (unix"));
   ASSERT_TRUE(cell_server.log.wait_for(") closed"));

@@ -210,15 +210,16 @@ void add_status(console::CommandRegistry& reg, CellController& cell, console::Jo
 }
 
 void add_safety(console::CommandRegistry& reg, CellController& cell, console::JobRunner& jobs) {
-  reg.add_simple("stop", "finish the present step, then hold", [&](const CommandCall&) {
+  reg.add_emergency("stop", "finish the present step, then hold", [&](const CommandCall&) {
     cell.safety().trip(SafetyCause::kOperatorStop, rt::real_clock().now());
     return ok("holding after the present step");
   });
-  reg.add_simple("estop", "safe state now: zero increments, NNC paused", [&](const CommandCall&) {
-    cell.safety().trip(SafetyCause::kEmergencyStop, rt::real_clock().now());
-    jobs.request_stop();
-    return ok("safe state");
-  });
+  reg.add_emergency("estop", "safe state now: zero increments, NNC paused",
+                    [&](const CommandCall&) {
+                      cell.safety().trip(SafetyCause::kEmergencyStop, rt::real_clock().now());
+                      jobs.request_stop();
+                      return ok("safe state");
+                    });
   reg.add_simple("reset", "leave the safe state (only for causes that are gone)",
                  [&](const CommandCall&) {
                    return console::start_job(jobs, "reset", [&](std::stop_token) {
