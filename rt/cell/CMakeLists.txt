@@ -20,6 +20,7 @@ add_library(rac_cell STATIC
   insertion/learning_guards.cpp
   insertion/oscillation_detector.cpp
   faults/inject_spec.cpp
+  safety/motion_envelope.cpp
   safety/safety.cpp
 )
 target_include_directories(rac_cell PUBLIC ${PROJECT_SOURCE_DIR})

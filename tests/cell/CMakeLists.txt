@@ -1,6 +1,7 @@
 rac_add_gtest(rac_test_cell_units
   SOURCES test_safety.cpp test_inject_spec.cpp test_campaign_plan.cpp test_campaign_report.cpp
           test_rac_config.cpp test_learning_guards.cpp test_oscillation_detector.cpp
+          test_motion_envelope.cpp test_inject_spec_count.cpp
   LIBS rac_cell LABELS "unit;concurrency")
 # The whole pipeline (rac + cellsim as processes) on the lock-step clock.
 rac_add_gtest(rac_test_cell_pipeline
@@ -13,3 +14,9 @@ rac_add_gtest(rac_test_cell_faults
   SOURCES test_campaign_faults.cpp
   LIBS rac_nnc nlohmann_json::nlohmann_json LABELS "integration;fault" TIMEOUT 300)
 add_dependencies(rac_test_cell_faults rac cellsim)
+# Issue 14's end-to-end fault tests (VAL e-stop, motion envelope, faults that fire once,
+# count streaks): `fault` label like the suite above; alter-stall ones run on the real clock.
+rac_add_gtest(rac_test_cell_faults_once
+  SOURCES test_faults_safety_causes.cpp test_faults_once.cpp
+  LIBS nlohmann_json::nlohmann_json LABELS "integration;fault" TIMEOUT 300)
+add_dependencies(rac_test_cell_faults_once rac cellsim)

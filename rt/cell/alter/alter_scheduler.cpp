@@ -36,16 +36,29 @@ bool AlterScheduler::fault() const noexcept {
 
 void AlterScheduler::clear_fault() noexcept {
   fault_.store(false, std::memory_order_release);
+  fault_abort_.store(0, std::memory_order_release);
+  near_miss_fault_.store(false, std::memory_order_release);
   monitor_.clear_fault();
 }
 
 void AlterScheduler::stall_replies(rt::Nanos stall, std::uint64_t first,
                                    std::uint32_t count) noexcept {
-  HostFaultPlan plan;
-  plan.stall = stall;
-  plan.stall_first = first;
-  plan.stall_count = count;
-  faults_.publish(plan);
+  planned_ = HostFaultPlan{};
+  planned_.stalls[0] = StallWindow{stall, first, count};
+  faults_.publish(planned_);
+}
+
+bool AlterScheduler::add_stall(rt::Nanos stall, std::uint64_t first,
+                               std::uint32_t count) noexcept {
+  const std::uint64_t answered = answered_.load(std::memory_order_acquire);
+  for (auto& w : planned_.stalls) {
+    if (w.count == 0 || w.first + w.count <= answered + 1) {  // free, or passed
+      w = StallWindow{stall, first, count};
+      faults_.publish(planned_);
+      return true;
+    }
+  }
+  return false;
 }
 
 void AlterScheduler::rebind_line(val::SerialLine& line) noexcept {
@@ -133,6 +146,7 @@ void AlterScheduler::handle_frame(std::span<const std::uint8_t> data, rt::Nanos 
     handle_request(*req, val::framed_size(data), t_read);
   } else if (const auto* abort = std::get_if<val::Abort>(&p.message)) {
     status_.last_abort = static_cast<std::uint8_t>(abort->code);
+    fault_abort_.store(static_cast<std::uint8_t>(abort->code), std::memory_order_release);
     aborts_.fetch_add(1, std::memory_order_relaxed);
     ++status_.aborts;
     handle_end(abort->last_applied, status_.pose, t_read);
@@ -293,10 +307,11 @@ void AlterScheduler::prepare_reply(const val::PathRequest& m) noexcept {
 void AlterScheduler::send_reply(std::size_t request_bytes, rt::Nanos t_read) noexcept {
   const std::uint64_t cycle = answered_.load(std::memory_order_relaxed) + 1;
   const HostFaultPlan& plan = faults_.read();
-  if (plan.stall_count > 0 && cycle >= plan.stall_first &&
-      cycle < plan.stall_first + plan.stall_count) {
-    (void)clock_.sleep_until(t_read + plan.stall);
+  rt::Nanos stall = 0;
+  for (const auto& w : plan.stalls) {
+    if (w.count > 0 && cycle >= w.first && cycle < w.first + w.count) stall = std::max(stall, w.stall);
   }
+  if (stall > 0) (void)clock_.sleep_until(t_read + stall);
   std::array<std::uint8_t, val::kMaxFramedMessage> out = reply_frame_;
   if (plan.corrupt_count > 0 && cycle >= plan.corrupt_first &&
       cycle < plan.corrupt_first + plan.corrupt_count) {
@@ -321,8 +336,12 @@ void AlterScheduler::send_reply(std::size_t request_bytes, rt::Nanos t_read) noe
     emit(LinkEventKind::kNearMiss, done, request_counter_, 0, done - t_read);
   if (o == rt::DeadlineOutcome::kMissed)
     emit(LinkEventKind::kLate, done, request_counter_, 0, done - t_read);
-  if (!had_fault && monitor_.fault())
+  if (!had_fault && monitor_.fault()) {
+    // A streak that ends on a near-miss is the near-miss streak (VAL has not given up yet);
+    // one that ends on a late reply is VAL's own abort's business.
+    if (o == rt::DeadlineOutcome::kNearMiss) near_miss_fault_.store(true, std::memory_order_release);
     emit(LinkEventKind::kDeadlineFault, done, request_counter_, 0);
+  }
 }
 
 void AlterScheduler::enter_fault(LinkState state, LinkEventKind kind, std::uint32_t code,

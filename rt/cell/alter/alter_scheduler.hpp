@@ -100,6 +100,14 @@ class AlterScheduler {
   [[nodiscard]] bool safe_state() const noexcept;
   /// The fault flag: abort, silence, line break, or the deadline monitor's streak.
   [[nodiscard]] bool fault() const noexcept;
+  /// VAL's abort code (val::AbortCode) behind the present fault, 0 when it was no abort.
+  [[nodiscard]] std::uint8_t fault_abort_code() const noexcept {
+    return fault_abort_.load(std::memory_order_acquire);
+  }
+  /// True when the present fault is the deadline monitor's near-miss streak.
+  [[nodiscard]] bool near_miss_fault() const noexcept {
+    return near_miss_fault_.load(std::memory_order_acquire);
+  }
   /// Operator reset: clears the fault flag and the monitor's streaks.
   void clear_fault() noexcept;
   /// Asks VAL to stop the program at once: the ALTER thread sends a host exception with
@@ -112,6 +120,9 @@ class AlterScheduler {
   void inject_faults(const HostFaultPlan& plan) noexcept { faults_.publish(plan); }
   /// Stalls the reply by `stall` [ns] on `count` cycles from `first` (1-based answered count).
   void stall_replies(rt::Nanos stall, std::uint64_t first, std::uint32_t count) noexcept;
+  /// Adds a stall window beside those planned (a passed one's place is reused).
+  /// @return false when HostFaultPlan::kMaxStalls windows are still to come
+  [[nodiscard]] bool add_stall(rt::Nanos stall, std::uint64_t first, std::uint32_t count) noexcept;
 
   // ---- figures (any thread unless noted) ----
   [[nodiscard]] std::uint64_t cycles_answered() const noexcept {
@@ -164,11 +175,14 @@ class AlterScheduler {
   rt::Mailbox<LinkStatus>& status_box_;
   rt::SpscChannel<LinkEvent>* events_;
   rt::Mailbox<HostFaultPlan> faults_;
+  HostFaultPlan planned_;  // the control thread's copy of what faults_ holds
   rt::DeadlineMonitor monitor_;
   rt::LatencyHistogram full_cycle_;
 
   std::atomic<bool> external_safe_{false};
   std::atomic<bool> fault_{false};
+  std::atomic<std::uint8_t> fault_abort_{0};    // val::AbortCode of the fault's abort, 0: none
+  std::atomic<bool> near_miss_fault_{false};    // the fault is a near-miss streak
   std::atomic<std::uint64_t> answered_{0};
   std::atomic<std::uint64_t> repeated_{0};
   std::atomic<std::uint64_t> aborts_{0};

@@ -2,6 +2,8 @@
 // What crosses the ALTER scheduler's boundary: motion commands in (from the NNC worker),
 // completions, link status and link events out. All trivially copyable, so they travel
 // through rac::rt::SpscChannel / rac::rt::Mailbox without allocation.
+#include <array>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -90,10 +92,17 @@ struct LinkEvent {
 
 /// Host-side fault injection: stall (or corrupt) the reply on chosen cycles. Cycles are the
 /// scheduler's answered-request count, 1-based (cycles_answered() + 1 is the next one).
+/// Consecutive cycles whose reply the host stalls (host-side fault injection).
+struct StallWindow {
+  rt::Nanos stall = 0;            // extra delay before the reply is written [ns]
+  std::uint64_t first = 0;        // first stalled cycle, 0 = none
+  std::uint32_t count = 0;        // number of consecutive stalled cycles
+};
+
 struct HostFaultPlan {
-  rt::Nanos stall = 0;              // extra delay before the reply is written [ns]
-  std::uint64_t stall_first = 0;    // first stalled cycle, 0 = none
-  std::uint32_t stall_count = 0;    // number of consecutive stalled cycles
+  /// Every planned stall window (a second one never replaces the first); unused: count 0.
+  static constexpr std::size_t kMaxStalls = 16;
+  std::array<StallWindow, kMaxStalls> stalls{};
   std::uint64_t corrupt_first = 0;  // first cycle whose reply goes out with a bad check byte
   std::uint32_t corrupt_count = 0;
 };

@@ -20,10 +20,12 @@ namespace rac::cell {
 namespace {
 
 // After a stop (force limit, abort...), the operator moves the peg away and resets. An
-// operator's own stop or e-stop is theirs to clear: the campaign holds and runs no more.
+// operator's own stop or e-stop, and an e-stop on VAL's side (someone pressed the pendant's
+// button), are the operator's to clear: the campaign holds and runs no more.
 bool reposition(CellController& cell) {
   if (cell.safety().active(SafetyCause::kOperatorStop) ||
-      cell.safety().active(SafetyCause::kEmergencyStop)) {
+      cell.safety().active(SafetyCause::kEmergencyStop) ||
+      cell.safety().active(SafetyCause::kValEStop)) {
     return false;
   }
   (void)cell.supervisor("HOME");
@@ -65,7 +67,8 @@ CampaignReport run_plan(CellController& cell, const CampaignPlan& plan, bool qui
     } else {
       r = report_for(plan.insertions[i], index);
       r.result = "stopped";
-      r.comment = "not run: the cell could not leave its safe state";
+      r.comment = "not run: the cell could not leave its safe state (" +
+                  cell.safety().describe_active() + ")";
     }
     if (!quiet) progress(r, plan.insertions.size());
     report.insertions.push_back(std::move(r));

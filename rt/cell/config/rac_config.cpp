@@ -36,7 +36,8 @@ void read_sensor(TomlReader r, SensorConfig& c) {
   // BRIEF: 300 ms transient + 28 ALTER + 32 filter + 2 sensor. Only the adaptive mode,
   // which proves the reading steady, may wait less.
   if (!c.adaptive_settle && c.settle_s < 0.362) {
-    r.fail("settle_s", "must be at least 0.362 s (the settling budget) unless adaptive_settle = true");
+    r.fail("settle_s",
+           "must be at least 0.362 s (the settling budget) unless adaptive_settle = true");
   }
 }
 
@@ -84,6 +85,14 @@ void read_console(TomlReader r, ConsoleConfig& c) {
   }
 }
 
+void read_envelope(TomlReader r, EnvelopeConfig& c) {
+  r.number("lateral_mm", c.lateral_mm, 0.5, 500);
+  r.number("up_mm", c.up_mm, 0.5, 500);
+  r.number("down_mm", c.down_mm, 0.5, 500);
+  r.number("rotation_deg", c.rotation_deg, 0.5, 180);
+  r.reject_unknown_keys();
+}
+
 }  // namespace
 
 RacConfig load_rac_config(const std::filesystem::path& file) {
@@ -97,6 +106,7 @@ RacConfig load_rac_config(const std::filesystem::path& file) {
   read_insertion(r.table("insertion"), c.insertion);
   read_nnc(r.table("nnc"), c.nnc);
   read_console(r.table("console"), c.console);
+  read_envelope(r.table("envelope"), c.envelope);
   TomlReader t = r.table("telemetry");
   t.text("dir", c.telemetry.dir);
   t.reject_unknown_keys();

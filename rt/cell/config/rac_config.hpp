@@ -6,6 +6,7 @@
 #include <string>
 
 #include "rt/cell/config/toml_reader.hpp"
+#include "rt/cell/safety/motion_envelope.hpp"
 
 namespace rac::cell {
 
@@ -20,13 +21,13 @@ struct ThreadsConfig {
 };
 
 struct SensorConfig {
-  std::string source = "sim";          // sim | pci
+  std::string source = "sim";  // sim | pci
   std::string pci_device = "0000:03:00.0";
-  int filter = 3;                      // JR3 filter index (3 = 31.25 Hz at 8 kHz)
+  int filter = 3;  // JR3 filter index (3 = 31.25 Hz at 8 kHz)
   double rate_hz = 8000;
-  double sim_rate_hz = 1000;           // sampler rate on the lock-step simulated clock
-  double force_limit_lb = 15;          // any force component
-  double moment_limit_lbin = 15;       // any moment component
+  double sim_rate_hz = 1000;      // sampler rate on the lock-step simulated clock
+  double force_limit_lb = 15;     // any force component
+  double moment_limit_lbin = 15;  // any moment component
   int stale_cycles = 40;
   double settle_s = 0.5;
   double window_s = 0.032;
@@ -40,7 +41,7 @@ struct AlterConfig {
   int baud = 38400;
   double period_ms = 28;
   double near_miss_fraction = 0.5;
-  double max_linear_mm = 1.0;          // per-cycle clamp
+  double max_linear_mm = 1.0;  // per-cycle clamp
   double max_angular_deg = 1.0;
 };
 
@@ -83,6 +84,7 @@ struct RacConfig {
   NncConfig nnc;
   ConsoleConfig console;
   TelemetryConfig telemetry;
+  EnvelopeConfig envelope;  // [envelope]: the workspace box around each start pose
 };
 
 /// Reads and validates `file`. @throw ConfigError "FILE: section.key: reason"

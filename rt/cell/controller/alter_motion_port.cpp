@@ -1,10 +1,22 @@
 #include "rt/cell/controller/alter_motion_port.hpp"
 
+#include <algorithm>
+
 namespace rac::cell {
 namespace {
 // How often the worker looks at the completion channel while it waits. On the simulated
 // clock this is also the worker's tick as a lock-step participant.
 constexpr rt::Nanos kPoll = rt::kNanosPerMilli;
+
+// The increment as the ALTER scheduler will send it (its per-component clamp).
+Pose as_clamped(const Pose& increment, double max_linear, double max_angular) noexcept {
+  Pose out;
+  for (int i = 0; i < 6; ++i) {
+    const double limit = i < 3 ? max_linear : max_angular;
+    out[i] = std::clamp(increment[i], -limit, limit);
+  }
+  return out;
+}
 }  // namespace
 
 Pose to_pose(const val::Pose& p) {
@@ -15,17 +27,42 @@ Pose to_pose(const val::Pose& p) {
 
 AlterMotionPort::AlterMotionPort(rt::SpscChannel<MotionCommand>& commands,
                                  rt::SpscChannel<MotionCompletion>& completions,
-                                 rt::Mailbox<LinkStatus>& status, Safety& safety,
-                                 rt::Clock& clock, rt::Nanos confirm_timeout)
+                                 rt::Mailbox<LinkStatus>& status, Safety& safety, rt::Clock& clock,
+                                 rt::Nanos confirm_timeout, const EnvelopeConfig& envelope,
+                                 double max_linear_mm, double max_angular_deg)
     : commands_(commands),
       completions_(completions),
       status_(status),
       safety_(safety),
       clock_(clock),
-      confirm_timeout_(confirm_timeout) {}
+      confirm_timeout_(confirm_timeout),
+      envelope_(envelope),
+      max_linear_mm_(max_linear_mm),
+      max_angular_deg_(max_angular_deg) {}
+
+bool AlterMotionPort::settle_origin() {
+  if (!origin_pending_) return true;
+  const rt::Nanos give_up = clock_.now() + confirm_timeout_;
+  while (status_.read().requests <= requests_at_start_) {
+    if (clock_.now() >= give_up || !clock_.sleep_until(clock_.now() + kPoll)) return false;
+  }
+  envelope_.set_origin(pose());
+  origin_pending_ = false;
+  return true;
+}
 
 std::optional<Pose> AlterMotionPort::move(const Pose& increment) {
   if (!safety_.motion_allowed()) return std::nullopt;
+  if (!settle_origin()) {
+    safety_.trip(SafetyCause::kLinkLost, clock_.now(), 0);
+    return std::nullopt;
+  }
+  const Pose target = pose() + as_clamped(increment, max_linear_mm_, max_angular_deg_);
+  if (const auto breach = envelope_.check(target)) {
+    breach_ = breach;
+    safety_.trip(SafetyCause::kMotionEnvelope, clock_.now(), breach->excursion);
+    return std::nullopt;
+  }
   // Completions of earlier moves that timed out are stale now: drop them.
   while (completions_.try_pop()) {
   }

@@ -1,5 +1,7 @@
 #include "rt/cell/controller/cell_controller.hpp"
 
+#include <cstdlib>
+
 #include <spdlog/sinks/basic_file_sink.h>
 #include <spdlog/spdlog.h>
 
@@ -69,8 +71,20 @@ std::string val_fault(const InjectSpec& spec, std::uint64_t cycles_ahead) {
     case FaultKind::kDropRequest: return "drop" + at;
     case FaultKind::kLineBreak: return "break" + at;
     case FaultKind::kValSilent: return "silent" + at;
+    case FaultKind::kValEStop: return "estop" + at;
     default: return "";
   }
+}
+
+// The session cycle VAL planned a fault for, from its reply "Fault planned: drop@101"; 0 when
+// the reply does not say.
+std::uint64_t planned_cycle(const val::SupervisorReply& reply) {
+  for (const auto& line : reply.lines) {
+    const auto at = line.find('@');
+    if (line.find("Fault planned") == std::string::npos || at == std::string::npos) continue;
+    return std::strtoull(line.c_str() + at + 1, nullptr, 10);
+  }
+  return 0;
 }
 
 // How long saturate@... holds its channel at the ADC rail: an overload burst. Long enough for
@@ -137,7 +151,8 @@ CellController::CellController(const RacConfig& config, CellProfile profile,
   sensor_port_ = std::make_unique<SamplerSensorPort>(sampler_, *sampler_thread_, capture_, safety_, clock_);
   motion_port_ = std::make_unique<AlterMotionPort>(
       commands_, completions_, link_status_, safety_, clock_,
-      10 * rt::from_millis(config.alter.period_ms));
+      10 * rt::from_millis(config.alter.period_ms), config.envelope, config.alter.max_linear_mm,
+      config.alter.max_angular_deg);
 }
 
 CellController::~CellController() { stop(); }
@@ -283,15 +298,43 @@ void CellController::forget_session_val_faults() {
   // would fire again at the same cycle of every later one (silent@N even silences all of
   // them). Clear it, and plan the campaign-cycle faults this session did not reach again at
   // the next session's start.
+  // A fault VAL reached has fired, whatever came of it (a dropped request aborts the session
+  // before the host answers that cycle, so the host's count cannot tell): only the faults of
+  // cycles VAL never reached are planned again. VAL's STATUS names the last cycle it ran.
   if (session_val_faults_.empty()) return;
+  const std::optional<std::uint64_t> reached = val_session_cycle();
   const auto r = supervisor("FAULT CLEAR");
   if (!r.ok) log_event("VAL fault plan not cleared: " + r.error);
   const std::uint64_t answered = alter_->cycles_answered();
   std::lock_guard lock(step_faults_mutex_);
-  for (const auto& spec : session_val_faults_) {
-    if (spec.cycle && *spec.cycle > answered) step_faults_.push_back(spec);
+  for (const auto& planned : session_val_faults_) {
+    if (!planned.spec.cycle) continue;
+    const bool fired = reached && planned.val_cycle != 0 ? planned.val_cycle <= *reached
+                                                         : *planned.spec.cycle <= answered;
+    if (!fired) step_faults_.push_back(planned.spec);
   }
   session_val_faults_.clear();
+}
+
+std::optional<std::uint64_t> CellController::val_session_cycle() {
+  const auto r = supervisor("STATUS");
+  for (const auto& line : r.lines) {
+    const auto at = line.find(" cycle=");
+    if (at == std::string::npos) continue;
+    return std::strtoull(line.c_str() + at + 7, nullptr, 10);
+  }
+  return std::nullopt;
+}
+
+void CellController::log_envelope_breach(const EnvelopeBreach& breach, InsertionReport& report) {
+  char buf[200];
+  std::snprintf(buf, sizeof buf,
+                "motion envelope: a move was refused before it was sent: %s excursion %.2f "
+                "beyond the limit %.2f (mm or deg from the start pose)",
+                to_string(breach.axis), breach.excursion, breach.limit);
+  log_event(buf);
+  if (!report.comment.empty()) report.comment += "; ";
+  report.comment += buf;
 }
 
 void CellController::log_link_counters() {
@@ -344,7 +387,7 @@ void CellController::plan_val_faults() {
     const auto r = supervisor("FAULT " + val);
     log_event("inject " + spec.text + " as VAL fault " + val +
               (r.ok ? "" : " refused: " + r.error));
-    session_val_faults_.push_back(spec);
+    session_val_faults_.push_back({spec, r.ok ? planned_cycle(r) : 0});
   }
 }
 
@@ -396,7 +439,7 @@ void CellController::fire_fault(const InjectSpec& spec) {
     return;
   }
   const auto r = supervisor_outside_lockstep(command);
-  if (!val.empty()) session_val_faults_.push_back(spec);
+  if (!val.empty()) session_val_faults_.push_back({spec, r.ok ? planned_cycle(r) : 0});
   log_event("inject " + spec.text + " as " +
             (val.empty() ? "sensor fault " + command : "VAL fault " + val) +
             (r.ok ? "" : " refused: " + r.error));
@@ -422,6 +465,7 @@ InsertionReport CellController::insert(const InsertionPlan& plan, int index) {
     failed.comment = "the ALTER session did not start";
     return failed;
   }
+  motion_port_->start_envelope_here();
   InsertionConfig insertion;
   {
     std::lock_guard lock(params_mutex_);
@@ -445,6 +489,7 @@ InsertionReport CellController::insert(const InsertionPlan& plan, int index) {
   // sees them against the last insertion's.
   for (const auto& spec : take_faults(index, std::nullopt)) fire_fault(spec);
   InsertionReport report = run_insertion(ctx, plan, index);  // not const: returned by move
+  if (const auto breach = motion_port_->take_breach()) log_envelope_breach(*breach, report);
   end_alter_session();
   discard_unsent_motion();
   insertions_run_.store(true, std::memory_order_release);
@@ -526,14 +571,19 @@ void CellController::inject(const InjectSpec& spec) {
                           ": a drift before the first insertion's bias is taken in by it (there "
                           "is no earlier bias to compare with); use insertion=2 or later");
   }
+  if (spec.cycle && *spec.cycle <= alter_->cycles_answered()) {
+    throw InjectSpecError(spec.text + ": cycle " + std::to_string(*spec.cycle) + " has passed");
+  }
   if (spec.kind == FaultKind::kAlterStall) {
-    const auto now = alter_->cycles_answered();
-    if (*spec.cycle <= now)
-      throw InjectSpecError(spec.text + ": cycle " + std::to_string(*spec.cycle) + " has passed");
-    alter_->stall_replies(rt::from_millis(*spec.millis), *spec.cycle, 1);
+    // One window for the whole streak; beside (never instead of) the ones planned before.
+    const auto count = static_cast<std::uint32_t>(spec.count.value_or(1));
+    if (!alter_->add_stall(rt::from_millis(*spec.millis), *spec.cycle, count)) {
+      throw InjectSpecError(spec.text + ": " + std::to_string(HostFaultPlan::kMaxStalls) +
+                            " stalls are planned already");
+    }
   } else {
     std::lock_guard lock(step_faults_mutex_);
-    step_faults_.push_back(spec);
+    for (auto& one : expand_count(spec)) step_faults_.push_back(std::move(one));
   }
   log_event("planned " + spec.text);
 }

@@ -140,7 +140,11 @@ class CellController {
   void before_step(int insertion, int step);
   void plan_val_faults();
   void forget_session_val_faults();
+  /// VAL's last cycle of the present or last session (its STATUS), nullopt if it does not say.
+  std::optional<std::uint64_t> val_session_cycle();
   void log_link_counters();
+  /// Logs which limit a refused move would have broken and names it in the report's comment.
+  void log_envelope_breach(const EnvelopeBreach& breach, InsertionReport& report);
   /// The planned faults of `insertion` at `step` (nullopt: the insertion-wide ones), removed.
   std::vector<InjectSpec> take_faults(int insertion, std::optional<int> step);
   /// Sends a step or insertion fault to its side (host, VAL or the JR3). Control thread.
@@ -177,7 +181,11 @@ class CellController {
   std::string current_parts_;
   std::mutex step_faults_mutex_;          // console thread adds, control thread fires
   std::vector<InjectSpec> step_faults_;  // insertion/step-triggered faults, not yet fired
-  std::vector<InjectSpec> session_val_faults_;  // sent to VAL in this session (control thread)
+  struct PlannedValFault {
+    InjectSpec spec;
+    std::uint64_t val_cycle = 0;  // VAL's session cycle for it (0: unknown)
+  };
+  std::vector<PlannedValFault> session_val_faults_;  // sent to VAL this session (control thread)
   std::atomic<bool> insertions_run_{false};     // an insertion (and its bias) has run
   mutable std::mutex params_mutex_;
   InsertionConfig pending_insertion_;    // set_param writes, insert() copies at its start

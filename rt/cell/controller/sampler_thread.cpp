@@ -34,6 +34,19 @@ void SamplerThread::stop() {
   thread_.join();
 }
 
+void SamplerThread::trip_alter_fault(rt::Nanos now) noexcept {
+  // Each kind of ALTER fault is its own cause: VAL's e-stop needs the operator, a near-miss
+  // streak is the host's lateness, any other abort (or silence, a broken line) the link's.
+  const std::uint8_t code = alter_->fault_abort_code();
+  SafetyCause cause = SafetyCause::kAlterAbort;
+  if (code == static_cast<std::uint8_t>(val::AbortCode::kEStop)) {
+    cause = SafetyCause::kValEStop;
+  } else if (code == 0 && alter_->near_miss_fault()) {
+    cause = SafetyCause::kAlterNearMisses;
+  }
+  if (!safety_.active(cause)) safety_.trip(cause, now, code);
+}
+
 void SamplerThread::cycle() noexcept {
   const WrenchSample& s = sampler_.step(loop_->cycle_start());
   const rt::Nanos now = loop_->cycle_start();
@@ -42,9 +55,7 @@ void SamplerThread::cycle() noexcept {
   }
   if (s.has(sample_flag::kSensorFault)) safety_.trip(SafetyCause::kSensorFault, now, s.flags);
   if (alter_ != nullptr) {
-    if (alter_->fault() && !safety_.active(SafetyCause::kAlterAbort)) {
-      safety_.trip(SafetyCause::kAlterAbort, now);
-    }
+    if (alter_->fault()) trip_alter_fault(now);
     alter_->set_safe_state((safety_.active_mask() & ~kHoldOnly) != 0);
   }
   const std::uint32_t reset = peak_reset_.load(std::memory_order_acquire);

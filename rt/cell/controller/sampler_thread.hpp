@@ -42,6 +42,7 @@ class SamplerThread {
 
  private:
   void cycle() noexcept;
+  void trip_alter_fault(rt::Nanos now) noexcept;
   Sampler& sampler_;
   rt::Clock& clock_;
   Safety& safety_;

@@ -17,12 +17,13 @@ struct KindRule {
   bool needs_step;
   Arg arg;
 };
-constexpr std::array<KindRule, 11> kRules{{
+constexpr std::array<KindRule, 12> kRules{{
     {FaultKind::kAlterStall, "alter-stall", true, false, false, Arg::kMillis},
     {FaultKind::kAlterSqueeze, "alter-squeeze", true, false, false, Arg::kMillis},
     {FaultKind::kFrameCorrupt, "frame-corrupt", true, false, false, Arg::kNone},
     {FaultKind::kGarbage, "garbage", true, false, false, Arg::kNone},
     {FaultKind::kDropRequest, "drop-request", true, false, false, Arg::kNone},
+    {FaultKind::kValEStop, "val-estop", true, false, false, Arg::kNone},
     {FaultKind::kLineBreak, "line-break", false, true, true, Arg::kNone},
     {FaultKind::kValSilent, "val-silent", false, true, true, Arg::kNone},
     {FaultKind::kSensorFreeze, "sensor-freeze", false, true, true, Arg::kMillis},
@@ -59,8 +60,11 @@ void parse_where(std::string_view spec, std::string_view where, InjectSpec& out)
     std::optional<std::uint64_t>* slot = key == "cycle"       ? &out.cycle
                                          : key == "insertion" ? &out.insertion
                                          : key == "step"      ? &out.step
+                                         : key == "count"     ? &out.count
                                                               : nullptr;
-    if (slot == nullptr) fail(spec, "unknown key '" + std::string(key) + "' (cycle, insertion, step)");
+    if (slot == nullptr) {
+      fail(spec, "unknown key '" + std::string(key) + "' (cycle, insertion, step, count)");
+    }
     if (slot->has_value()) fail(spec, "key '" + std::string(key) + "' given twice");
     *slot = n;
   }
@@ -88,15 +92,20 @@ void parse_arg(std::string_view spec, const KindRule& rule, std::optional<std::s
   }
   if (!arg || arg->empty()) fail(spec, std::string(rule.name) + " needs an argument after ':'");
   switch (rule.arg) {
-    case Arg::kMillis: out.millis = parse_quantity(spec, *arg, "ms"); break;
-    case Arg::kPounds: out.pounds = parse_quantity(spec, *arg, "lb"); break;
+    case Arg::kMillis:
+      out.millis = parse_quantity(spec, *arg, "ms");
+      break;
+    case Arg::kPounds:
+      out.pounds = parse_quantity(spec, *arg, "lb");
+      break;
     case Arg::kAxis:
       for (std::size_t i = 0; i < kAxes.size(); ++i) {
         if (*arg == kAxes[i]) out.axis = static_cast<int>(i);
       }
       if (!out.axis) fail(spec, "axis '" + std::string(*arg) + "' is not one of fx fy fz mx my mz");
       break;
-    case Arg::kNone: break;
+    case Arg::kNone:
+      break;
   }
 }
 
@@ -134,16 +143,42 @@ InjectSpec parse_inject_spec(std::string_view spec) {
   }
   parse_where(spec, rest, out);
   if (rule->needs_cycle != out.cycle.has_value()) {
-    fail(spec, std::string(rule->name) + (rule->needs_cycle ? " needs" : " does not take") + " cycle=N");
+    fail(spec,
+         std::string(rule->name) + (rule->needs_cycle ? " needs" : " does not take") + " cycle=N");
   }
   if (rule->needs_insertion != out.insertion.has_value()) {
     fail(spec, std::string(rule->name) + (rule->needs_insertion ? " needs" : " does not take") +
                    " insertion=N");
   }
   if (rule->needs_step != out.step.has_value()) {
-    fail(spec, std::string(rule->name) + (rule->needs_step ? " needs" : " does not take") + " step=N");
+    fail(spec,
+         std::string(rule->name) + (rule->needs_step ? " needs" : " does not take") + " step=N");
+  }
+  if (out.count && !out.cycle && !out.step) {
+    fail(spec, "count=N repeats a fault on consecutive cycles or steps: " +
+                   std::string(rule->name) + " has neither");
+  }
+  if (out.count && *out.count > kMaxFaultCount) {
+    fail(spec,
+         "count " + std::to_string(*out.count) + " is above " + std::to_string(kMaxFaultCount));
   }
   parse_arg(spec, *rule, arg, out);
+  return out;
+}
+
+std::vector<InjectSpec> expand_count(const InjectSpec& spec) {
+  std::vector<InjectSpec> out;
+  const std::uint64_t n = spec.count.value_or(1);
+  for (std::uint64_t i = 0; i < n; ++i) {
+    InjectSpec one = spec;
+    one.count.reset();
+    if (one.cycle)
+      *one.cycle += i;
+    else if (one.step)
+      *one.step += i;
+    if (n > 1) one.text += " (" + std::to_string(i + 1) + " of " + std::to_string(n) + ")";
+    out.push_back(std::move(one));
+  }
   return out;
 }
 

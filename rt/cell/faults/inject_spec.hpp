@@ -3,7 +3,7 @@
 // console's `inject SPEC`:
 //
 //   SPEC  := KIND '@' WHERE [ ':' ARG ]
-//   WHERE := KEY '=' N { ',' KEY '=' N }      KEY: cycle | insertion | step  (N >= 0 integer)
+//   WHERE := KEY '=' N { ',' KEY '=' N }      KEY: cycle | insertion | step | count  (N >= 1)
 //   ARG   := NUMBER UNIT | AXIS                UNIT: ms | lb ; AXIS: fx fy fz mx my mz
 //
 //   KIND            WHERE               ARG     effect
@@ -12,6 +12,7 @@
 //   frame-corrupt   cycle               -       VAL corrupts that request's checksum
 //   garbage         cycle               -       VAL sends 64 garbage bytes before that request
 //   drop-request    cycle               -       VAL skips that request
+//   val-estop       cycle               -       VAL's e-stop: VAL aborts ALTER with "e-stop"
 //   line-break      insertion,step      -       the ALTER line is closed
 //   val-silent      insertion,step      -       VAL stops sending requests (that session)
 //   sensor-freeze   insertion,step      ms      the JR3 DSP stops updating for that long
@@ -19,6 +20,11 @@
 //                                               saturation error bit, for 100 ms (a burst)
 //   drift           insertion           lb      the sensor's fz offset moves by that much
 //   nnc-stall       insertion,step      ms      the NNC worker stalls before predicting
+//
+// count=N (a streak) repeats the fault on N consecutive cycles (cycle kinds) or steps (step
+// kinds), e.g. alter-stall@cycle=100,count=2:35ms is "late twice". Every planned fault fires,
+// each exactly once: two specs for the same kind never replace each other, and a fault that
+// ends a session (an abort) is not planned again for the next one.
 //
 // Cycles count ALTER requests from the start of the campaign (1-based); insertions and
 // steps are 1-based as the report numbers them. A step fault fires before that step's
@@ -39,6 +45,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace rac::cell {
 
@@ -54,7 +61,11 @@ enum class FaultKind : std::uint8_t {
   kSaturate,
   kDrift,
   kNncStall,
+  kValEStop,
 };
+
+/// Most repetitions one spec's count=N may ask for.
+inline constexpr std::uint64_t kMaxFaultCount = 1000;
 
 std::string_view to_string(FaultKind kind) noexcept;
 /// "fx" .. "mz" for InjectSpec::axis 0..5 ("?" otherwise).
@@ -71,13 +82,17 @@ struct InjectSpec {
   std::optional<std::uint64_t> cycle;
   std::optional<std::uint64_t> insertion;
   std::optional<std::uint64_t> step;
-  std::optional<double> millis;  // ARG with unit ms
-  std::optional<double> pounds;  // ARG with unit lb
-  std::optional<int> axis;       // ARG as an axis: 0..5 = fx fy fz mx my mz
-  std::string text;              // the spec as given
+  std::optional<std::uint64_t> count;  // count=N: N consecutive cycles or steps
+  std::optional<double> millis;        // ARG with unit ms
+  std::optional<double> pounds;        // ARG with unit lb
+  std::optional<int> axis;             // ARG as an axis: 0..5 = fx fy fz mx my mz
+  std::string text;                    // the spec as given
 };
 
 /// Parses and validates one spec. @throw InjectSpecError naming the problem.
 InjectSpec parse_inject_spec(std::string_view spec);
+/// The single faults a spec stands for: count=N gives N specs on consecutive cycles or steps
+/// (each without count, its text marked "(i of N)"); without count, the spec itself.
+std::vector<InjectSpec> expand_count(const InjectSpec& spec);
 
 }  // namespace rac::cell

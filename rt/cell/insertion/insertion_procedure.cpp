@@ -144,10 +144,14 @@ bool finish(Run& run, const std::string& result, const std::string& why = "") {
 }  // namespace
 
 std::string result_for(const Safety& safety) {
+  if (safety.active(SafetyCause::kValEStop)) return "val_estop";
+  if (safety.active(SafetyCause::kMotionEnvelope)) return "motion_envelope";
   if (safety.active(SafetyCause::kForceLimit)) return "force_limit";
   if (safety.active(SafetyCause::kSensorFault)) return "sensor_fault";
-  if (safety.active(SafetyCause::kAlterAbort) || safety.active(SafetyCause::kAlterNearMisses) ||
-      safety.active(SafetyCause::kLinkLost)) {
+  if (safety.active(SafetyCause::kAlterNearMisses) && !safety.active(SafetyCause::kAlterAbort)) {
+    return "alter_near_misses";
+  }
+  if (safety.active(SafetyCause::kAlterAbort) || safety.active(SafetyCause::kLinkLost)) {
     return "alter_abort";
   }
   return "stopped";

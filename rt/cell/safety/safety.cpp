@@ -4,15 +4,28 @@ namespace rac::cell {
 
 std::string_view to_string(SafetyCause cause) noexcept {
   switch (cause) {
-    case SafetyCause::kForceLimit: return "force_limit";
-    case SafetyCause::kSensorFault: return "sensor_fault";
-    case SafetyCause::kAlterAbort: return "alter_abort";
-    case SafetyCause::kAlterNearMisses: return "alter_near_misses";
-    case SafetyCause::kLinkLost: return "link_lost";
-    case SafetyCause::kOperatorStop: return "operator_stop";
-    case SafetyCause::kEmergencyStop: return "estop";
-    case SafetyCause::kKnowledgeBaseError: return "knowledge_base_error";
-    case SafetyCause::kCount: break;
+    case SafetyCause::kForceLimit:
+      return "force_limit";
+    case SafetyCause::kSensorFault:
+      return "sensor_fault";
+    case SafetyCause::kAlterAbort:
+      return "alter_abort";
+    case SafetyCause::kAlterNearMisses:
+      return "alter_near_misses";
+    case SafetyCause::kLinkLost:
+      return "link_lost";
+    case SafetyCause::kOperatorStop:
+      return "operator_stop";
+    case SafetyCause::kEmergencyStop:
+      return "estop";
+    case SafetyCause::kKnowledgeBaseError:
+      return "knowledge_base_error";
+    case SafetyCause::kMotionEnvelope:
+      return "motion_envelope";
+    case SafetyCause::kValEStop:
+      return "val_estop";
+    case SafetyCause::kCount:
+      break;
   }
   return "unknown";
 }
@@ -58,11 +71,10 @@ std::array<SafetyEvent, kSafetyCauseCount> Safety::snapshot() const noexcept {
   std::array<SafetyEvent, kSafetyCauseCount> out{};
   for (int i = 0; i < kSafetyCauseCount; ++i) {
     const Record& r = records_[static_cast<std::size_t>(i)];
-    out[static_cast<std::size_t>(i)] = {static_cast<SafetyCause>(i),
-                                        r.active.load(std::memory_order_acquire),
-                                        r.first_time.load(std::memory_order_relaxed),
-                                        r.value.load(std::memory_order_relaxed),
-                                        r.count.load(std::memory_order_relaxed)};
+    out[static_cast<std::size_t>(i)] = {
+        static_cast<SafetyCause>(i), r.active.load(std::memory_order_acquire),
+        r.first_time.load(std::memory_order_relaxed), r.value.load(std::memory_order_relaxed),
+        r.count.load(std::memory_order_relaxed)};
   }
   return out;
 }

@@ -3,7 +3,8 @@
 //
 // Every condition that must stop the arm trips a cause here: the force or moment limit, a
 // sensor fault, an ALTER abort or near-miss streak, a broken or silent link, the operator's
-// stop or e-stop, a knowledge base error. While any cause is active the cell is in its safe
+// stop or e-stop, an e-stop on VAL's side, a knowledge base error, a move that would leave
+// the motion envelope. While any cause is active the cell is in its safe
 // state: the ALTER scheduler sends zero increments (it polls motion_allowed() every cycle),
 // the NNC worker pauses, the drain thread logs the event with its cause and the console
 // tells the operator. No cause touches the knowledge base (the EKB is saved after every
@@ -37,6 +38,8 @@ enum class SafetyCause : std::uint8_t {
   kOperatorStop,        // the operator's `stop`: finish the step, then hold
   kEmergencyStop,       // the operator's `estop`: safe state now
   kKnowledgeBaseError,  // the knowledge base could not be saved or is inconsistent
+  kMotionEnvelope,      // a move would have left the workspace box around the start pose
+  kValEStop,            // VAL aborted ALTER for an e-stop: the campaign ends, the operator acts
   kCount
 };
 constexpr int kSafetyCauseCount = static_cast<int>(SafetyCause::kCount);

@@ -1,0 +1,97 @@
+#pragma once
+// Test support for the end-to-end fault tests of issue 14 (tests/cell/test_faults_*.cpp): one
+// `rac campaign` run in its own directory, its report and event log, and a config copy with
+// edits. (tests/cell/test_campaign_faults.cpp keeps its own richer helpers.)
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "tests/support/temp_dir.hpp"
+
+namespace rac::test::faults {
+
+using nlohmann::json;
+
+inline const std::filesystem::path kSourceConfig = rac::test::source_dir() / "config";
+
+inline std::string read_file(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+struct CampaignRun {
+  rac::test::TempDir dir;
+  int exit_code = -1;
+  std::string output;
+  json report;
+
+  [[nodiscard]] const json& insertion(std::size_t i) const { return report.at("insertions").at(i); }
+  [[nodiscard]] std::string result(std::size_t i) const {
+    return insertion(i).at("result").get<std::string>();
+  }
+  [[nodiscard]] std::vector<std::string> events() const {
+    std::vector<std::string> out;
+    if (report.contains("faults")) {
+      for (const auto& f : report.at("faults")) out.push_back(f.get<std::string>());
+    }
+    return out;
+  }
+  [[nodiscard]] int count_events(const std::string& what) const {
+    int n = 0;
+    for (const auto& e : events()) n += e.find(what) != std::string::npos ? 1 : 0;
+    return n;
+  }
+  [[nodiscard]] std::string all_events() const {
+    std::string out;
+    for (const auto& e : events()) out += "  " + e + "\n";
+    return out;
+  }
+};
+
+/// `rac campaign <campaign> --profile rac <args>` with its output in run.dir.
+inline void run_campaign(CampaignRun& run, const std::string& campaign, const std::string& args,
+                         const std::filesystem::path& config_dir = kSourceConfig) {
+  const std::string cmd = (rac::test::bin_dir() / "rac").string() + " campaign " + campaign +
+                          " --profile rac " + args + " --out " + run.dir.path().string() +
+                          " --config-dir " + config_dir.string() + " 2>&1";
+  FILE* p = ::popen(cmd.c_str(), "r");
+  char buf[4096];
+  while (p != nullptr && std::fgets(buf, sizeof buf, p) != nullptr) run.output += buf;
+  const int status = p != nullptr ? ::pclose(p) : -1;
+  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  if (std::filesystem::exists(run.dir / "report.json")) {
+    run.report = json::parse(read_file(run.dir / "report.json"));
+  }
+}
+
+/// A copy of the source configuration in `d` with each `from` in rac.toml replaced by `to`
+/// (an empty `from` appends `to`).
+inline std::filesystem::path config_with(
+    const rac::test::TempDir& d, const std::vector<std::pair<std::string, std::string>>& edits) {
+  const auto dir = d / "config";
+  std::filesystem::copy(kSourceConfig, dir, std::filesystem::copy_options::recursive);
+  std::string toml = read_file(dir / "rac.toml");
+  for (const auto& [from, to] : edits) {
+    if (from.empty()) {
+      toml += "\n" + to + "\n";
+      continue;
+    }
+    const auto at = toml.find(from);
+    if (at == std::string::npos) {
+      ADD_FAILURE() << "rac.toml has no '" << from << "'";
+    } else {
+      toml.replace(at, from.size(), to);
+    }
+  }
+  std::ofstream(dir / "rac.toml", std::ios::trunc) << toml;
+  return dir;
+}
+
+}  // namespace rac::test::faults

@@ -1,0 +1,74 @@
+// Issue 14 items 2 and 16, end to end (`rac campaign` against cellsim): a VAL e-stop is its own
+// safety cause that ends the campaign for the operator, and the motion envelope refuses a move
+// that would leave the box around the start pose, before it is sent.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <sstream>
+
+#include "tests/cell/fault_campaign_run.hpp"
+
+namespace rac::test::faults {
+namespace {
+
+TEST(FaultsSafetyCauses, AValEStopIsItsOwnCauseAndEndsTheCampaignForTheOperator) {
+  CampaignRun run;
+  run_campaign(run, "circular-chamfered", "--insertions 3 --inject val-estop@cycle=30");
+  ASSERT_EQ(run.report.at("insertions").size(), 3u) << run.output;
+  EXPECT_EQ(run.result(0), "val_estop") << run.insertion(0).dump();
+  EXPECT_EQ(run.count_events(" safety val_estop "), 1) << run.all_events();
+  EXPECT_EQ(run.count_events(" safety alter_abort "), 0) << run.all_events();
+  for (std::size_t i = 1; i < 3; ++i) {  // no automatic reset and resume after VAL's e-stop
+    EXPECT_EQ(run.result(i), "stopped") << run.insertion(i).dump();
+    EXPECT_NE(run.insertion(i).at("comment").get<std::string>().find("val_estop"),
+              std::string::npos)
+        << run.insertion(i).dump();
+  }
+}
+
+// The arm's VAL pose (x, y) of every confirmed step in insertion `index`'s trace.
+std::vector<std::pair<double, double>> trace_xy(const CampaignRun& run, int index) {
+  char name[64];
+  std::snprintf(name, sizeof name, "insertion-%03d.csv", index);
+  std::istringstream csv(read_file(run.dir / "traces" / name));
+  std::vector<std::pair<double, double>> out;
+  std::string line;
+  std::getline(csv, line);  // header
+  while (std::getline(csv, line)) {
+    std::vector<std::string> f{""};
+    for (const char c : line) {
+      if (c == ',') {
+        f.emplace_back();
+      } else {
+        f.back() += c;
+      }
+    }
+    if (f.size() < 7) continue;
+    out.emplace_back(std::stod(f[f.size() - 7]), std::stod(f[f.size() - 6]));
+  }
+  return out;
+}
+
+TEST(FaultsSafetyCauses, TheMotionEnvelopeRefusesAMoveBeforeItIsSentWhateverTheProfile) {
+  // A 0.5 mm lateral box around a start 2.5 mm off the hole: the alignment the NNC needs
+  // would leave it, so the envelope must stop it (the profile knows nothing of the box).
+  rac::test::TempDir cfg;
+  const auto config = config_with(cfg, {{"", "[envelope]\nlateral_mm = 0.5"}});
+  std::ofstream(config / "campaigns" / "envelope-test.toml")
+      << "parts = \"circular-chamfered\"\nkb = \"kb/pkb_chamfered.csv\"\nseed = 1\n\n"
+         "[[insertion]]\noffset = [-2.5, -2.5, 0.0]\nlearning = \"OFF\"\nrepeat = 1\n";
+  CampaignRun run;
+  run_campaign(run, "envelope-test", "", config);
+  ASSERT_EQ(run.report.at("insertions").size(), 1u) << run.output;
+  EXPECT_EQ(run.result(0), "motion_envelope") << run.insertion(0).dump() << run.all_events();
+  EXPECT_EQ(run.count_events(" safety motion_envelope "), 1) << run.all_events();
+  EXPECT_EQ(run.count_events("motion envelope: a move was refused before it was sent: lateral"), 1)
+      << run.all_events();
+  for (const auto& [x, y] : trace_xy(run, 1)) {
+    EXPECT_LE(std::abs(x), 0.5 + 1e-6) << "VAL moved outside the envelope";
+    EXPECT_LE(std::abs(y), 0.5 + 1e-6) << "VAL moved outside the envelope";
+  }
+}
+
+}  // namespace
+}  // namespace rac::test::faults
