@@ -1,12 +1,15 @@
 #include "nnc/kb_file.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <array>
 #include <atomic>
 #include <cerrno>
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -78,14 +81,15 @@ class KbParser {
     if (kind == "checksum") return checksum(fields);
     checksummed_ += std::string(line) + "\n";
     if (kind == "format") return format(fields);
+    // Neither of these echoes the line: a file that is not a knowledge base (a config, the
+    // daemon's /proc/self/environ) must not have its content shown to whoever asked.
     if (!format_seen_)
-      fail("expected 'format,rac-kb,1' as the first record, got " + text::quote(kind));
+      fail("expected 'format,rac-kb,1' as the first record: not a RAC knowledge base");
     if (kind == "scaling") return scaling(fields);
     if (kind == "params") return params(fields);
     if (kind == "columns") return columns(line);
     if (kind == "pair") return pair(fields);
-    fail("unknown record " + text::quote(kind) +
-         " (expected format, scaling, params, columns, pair or checksum)");
+    fail("unknown record (expected format, scaling, params, columns, pair or checksum)");
   }
 
   void expect_count(const std::vector<std::string_view>& fields, std::size_t n,
@@ -128,7 +132,14 @@ class KbParser {
     once(scaling_seen_, "scaling");
     expect_count(fields, 7, "scaling record");
     FtScaling s;
-    for (std::size_t k = 0; k < 6; ++k) s.full_scale[k] = keyed_value(fields[k + 1], kAxes[k]);
+    for (std::size_t k = 0; k < 6; ++k) {
+      s.full_scale[k] = keyed_value(fields[k + 1], kAxes[k]);
+      if (!(s.full_scale[k] >= kMinFullScale && s.full_scale[k] <= kMaxFullScale)) {
+        fail(std::string(kAxes[k]) + " full scale " + text::format_double(s.full_scale[k]) +
+             " is outside what a JR3 measures (" + text::format_double(kMinFullScale) + " to " +
+             text::format_double(kMaxFullScale) + " lb or lb·in)");
+      }
+    }
     try {
       kb_.set_scaling(s);
     } catch (const ParameterError& e) {
@@ -326,16 +337,72 @@ KnowledgeBase parse_knowledge_base(std::string_view text, const std::string& fil
   return KbParser(file_name, capacity).run(text);
 }
 
-KnowledgeBase load_knowledge_base(const std::filesystem::path& path, std::size_t capacity) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
+namespace {
+
+// O_NONBLOCK: opening a FIFO must not wait for a writer; fstat then refuses it.
+std::string read_regular_file(const std::filesystem::path& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) {
     const int err = errno;
     throw KnowledgeBaseError(path.string(), 0, system_error("cannot open", err));
   }
-  std::ostringstream contents;
-  contents << in.rdbuf();
-  if (in.bad()) throw KnowledgeBaseError(path.string(), 0, "read error");
-  return parse_knowledge_base(contents.str(), path.string(), capacity);
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) {
+    const int err = errno;
+    throw KnowledgeBaseError(path.string(), 0, system_error("cannot stat", err));
+  }
+  if (!S_ISREG(st.st_mode)) {
+    const char* what = S_ISDIR(st.st_mode)    ? "a directory"
+                       : S_ISFIFO(st.st_mode) ? "a FIFO"
+                       : S_ISCHR(st.st_mode)  ? "a character device"
+                                              : "not a regular file";
+    throw KnowledgeBaseError(path.string(), 0, std::string("not a knowledge base file: ") + what);
+  }
+  std::string out;
+  std::array<char, 65536> buf{};
+  for (;;) {  // read to the end, never past the limit (a /proc file reports size 0)
+    const ssize_t n = ::read(fd, buf.data(), buf.size());
+    if (n < 0) {
+      const int err = errno;
+      if (err == EINTR) continue;
+      throw KnowledgeBaseError(path.string(), 0, system_error("read error", err));
+    }
+    if (n == 0) return out;
+    out.append(buf.data(), static_cast<std::size_t>(n));
+    if (out.size() > kMaxKbFileBytes) {
+      throw KnowledgeBaseError(
+          path.string(), 0,
+          "larger than " + std::to_string(kMaxKbFileBytes) + " bytes: not a knowledge base file");
+    }
+  }
+}
+
+}  // namespace
+
+KnowledgeBase load_knowledge_base(const std::filesystem::path& path, std::size_t capacity) {
+  return parse_knowledge_base(read_regular_file(path), path.string(), capacity);
+}
+
+std::size_t remove_stale_temporaries(const std::filesystem::path& path) {
+  const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : ".";
+  std::string prefix(1, '.');  // the naming save_knowledge_base uses
+  prefix.append(path.filename().string()).append(".tmp.");
+  std::size_t removed = 0;
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (!name.starts_with(prefix) || !entry.is_regular_file(ec)) continue;
+    // ".<name>.tmp.<pid>.<n>": a save by a process still alive may be under way.
+    const long pid = std::strtol(name.c_str() + prefix.size(), nullptr, 10);
+    if (pid <= 0) continue;
+    if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;
+    if (std::filesystem::remove(entry.path(), ec)) ++removed;
+  }
+  return removed;
 }
 
 void save_knowledge_base(const KnowledgeBase& kb, const std::filesystem::path& path,

@@ -28,6 +28,13 @@
 namespace rac::nnc {
 
 inline constexpr int kKbFormatVersion = 1;
+/// Largest file load_knowledge_base reads [bytes]: ~100 bytes a pair, so 100 times the
+/// default capacity; anything larger (e.g. /dev/zero) is refused, not read until memory ends.
+inline constexpr std::size_t kMaxKbFileBytes = std::size_t{8} << 20;
+/// Full scale bounds per axis [lb, lb·in]: the JR3 100M40 is rated about 25 lb and 50 lb·in;
+/// a scale far outside what it measures (1e300, 1e-300) is a damaged or foreign file.
+inline constexpr double kMinFullScale = 0.5;
+inline constexpr double kMaxFullScale = 1000.0;
 
 /// The file text for `kb`; `header` lines (split on '\n') are written as "# " comments first.
 std::string format_knowledge_base(const KnowledgeBase& kb, std::string_view header = {});
@@ -39,8 +46,14 @@ std::string format_knowledge_base(const KnowledgeBase& kb, std::string_view head
 KnowledgeBase parse_knowledge_base(std::string_view text, const std::string& file_name,
                                    std::size_t capacity = 0);
 
-/// Reads and parses a file. @throw KnowledgeBaseError (line 0 when it cannot be read).
+/// Reads and parses a regular file of at most kMaxKbFileBytes (a directory, FIFO or device is
+/// refused without reading it). @throw KnowledgeBaseError (line 0 when it cannot be read).
 KnowledgeBase load_knowledge_base(const std::filesystem::path& path, std::size_t capacity = 0);
+
+/// Removes the temporaries save_knowledge_base left beside `path` when its process was killed
+/// mid-save (".<name>.tmp.<pid>.<n>" of a pid that no longer runs). Call at start.
+/// @return how many were removed
+std::size_t remove_stale_temporaries(const std::filesystem::path& path);
 
 /// Writes atomically (see the file comment). @throw KnowledgeBaseError naming the path and
 /// the system error; the target is then unchanged and no temporary file is left behind.

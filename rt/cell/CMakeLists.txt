@@ -7,6 +7,7 @@ add_library(rac_cell STATIC
   campaign/campaign_runner.cpp
   campaign/cellsim_process.cpp
   campaign/simulated_cell.cpp
+  config/kb_paths.cpp
   config/learning_profile_file.cpp
   config/rac_config.cpp
   config/toml_reader.cpp

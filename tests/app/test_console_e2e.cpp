@@ -216,7 +216,7 @@ TEST_F(ConsoleEndToEnd, GreetsListsEveryCommandAndReportsStatus) {
   const std::string help = ask(c, "help");
   ASSERT_TRUE(help.starts_with("OK ")) << help;
   for (const char* command : {"status ",     "result ",         "bias ",
-                              "learn state", "kb load file",    "kb save file",
+                              "learn state", "kb load file",    "kb save file [--force]",
                               "kb show ",    "teach motion",    "place dx dy drz",
                               "parts name",  "insert ",         "campaign file [insertions]",
                               "stop ",       "estop ",          "reset ",
@@ -317,20 +317,19 @@ TEST_F(ConsoleEndToEnd, DrivesTheFirstInsertionsOfACampaignAndWritesItsReport) {
 }
 
 TEST_F(ConsoleEndToEnd, SavesTheKnowledgeBaseToAFileThatLoadsAgain) {
-  const auto file = dir_ / "saved-kb.csv";
-  EXPECT_EQ(reply("kb save " + file.string()), "OK started kb");
+  const auto file = dir_ / "out" / "saved-kb.csv";  // the KB directory: the daemon's --out
+  EXPECT_EQ(reply("kb save saved-kb.csv"), "OK started kb");
   wait_idle();
-  EXPECT_EQ(reply("result"), "OK kb done saved " + file.string());
+  EXPECT_EQ(reply("result"), "OK kb done saved saved-kb.csv");
   ASSERT_TRUE(std::filesystem::exists(file));
   const auto kb = rac::nnc::parse_knowledge_base(read_text(file), file.string());
   EXPECT_EQ(std::to_string(kb.size()), field(status(), "kb"));
 
-  EXPECT_EQ(reply("kb load " + file.string()), "OK started kb");
+  EXPECT_EQ(reply("kb load saved-kb.csv"), "OK started kb");
   wait_idle();
-  EXPECT_EQ(reply("result"), "OK kb done loaded " + file.string());
+  EXPECT_EQ(reply("result"), "OK kb done loaded saved-kb.csv");
   EXPECT_EQ(std::to_string(kb.size()), field(status(), "kb"));
-  EXPECT_TRUE(reply("kb load " + (dir_ / "missing.csv").string())
-                  .starts_with("ERR bad-arguments kb load: no file "));
+  EXPECT_TRUE(reply("kb load missing.csv").starts_with("ERR bad-arguments kb load: no file "));
 }
 
 TEST_F(ConsoleEndToEnd, EStopRefusesMotionUntilReset) {
@@ -431,7 +430,7 @@ TEST_F(ConsoleEndToEnd, ServesTwoClientsAtOnceAndQuitClosesOnlyOne) {
   EXPECT_EQ(field(during, "job"), "insert") << during;
   EXPECT_EQ(ask(b, "insert"), "ERR busy insert is running");
   EXPECT_EQ(ask(b, "campaign circular-chamfered 1"), "ERR busy insert is running");
-  EXPECT_EQ(ask(b, "kb save " + (dir_ / "x.csv").string()), "ERR busy insert is running");
+  EXPECT_EQ(ask(b, "kb save x.csv"), "ERR busy insert is running");
   EXPECT_EQ(ask(b, "get offset"), "OK offset -0.800 -0.400 0.000");  // the session is shared
   EXPECT_EQ(ask(b, "quit"), "OK bye");
   EXPECT_FALSE(b.read_line().has_value());  // B's connection is closed

@@ -29,6 +29,14 @@ TEST(FaultsOnce, ACycleFaultThatAbortsASessionDoesNotFireAgainInTheNext) {
   EXPECT_EQ(run.count_events(" as VAL fault drop@"), 2) << run.all_events();
 }
 
+TEST(FaultsOnce, AnOversizedFrameIsCountedInTheLinkCounters) {
+  CampaignRun run;
+  run_campaign(run, "circular-chamfered", "--insertions 1 --inject oversize-frame@cycle=30");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_EQ(run.count_events(" rx_oversize=1"), 1) << run.all_events();
+  EXPECT_TRUE(proper(run.result(0))) << run.insertion(0).dump();  // the link survived it
+}
+
 // The simulated VAL's own counters (its STATUS line in cellsim.log).
 long long simulator_late_starts(const CampaignRun& run) {
   std::istringstream log(read_file(run.dir / "cellsim.log"));

@@ -53,7 +53,7 @@ TEST(FaultsSafetyCauses, TheMotionEnvelopeRefusesAMoveBeforeItIsSentWhateverTheP
   // A 0.5 mm lateral box around a start 2.5 mm off the hole: the alignment the NNC needs
   // would leave it, so the envelope must stop it (the profile knows nothing of the box).
   rac::test::TempDir cfg;
-  const auto config = config_with(cfg, {{"", "[envelope]\nlateral_mm = 0.5"}});
+  const auto config = config_with(cfg, {{"lateral_mm = 15.0", "lateral_mm = 0.5"}});
   std::ofstream(config / "campaigns" / "envelope-test.toml")
       << "parts = \"circular-chamfered\"\nkb = \"kb/pkb_chamfered.csv\"\nseed = 1\n\n"
          "[[insertion]]\noffset = [-2.5, -2.5, 0.0]\nlearning = \"OFF\"\nrepeat = 1\n";

@@ -8,6 +8,7 @@
 #include "nnc/motion.hpp"
 #include "rt/cell/campaign/campaign_plan.hpp"
 #include "rt/cell/campaign/campaign_report.hpp"
+#include "rt/cell/config/kb_paths.hpp"
 #include "rt/cell/faults/inject_spec.hpp"
 #include "rt/cell/insertion/insertion_procedure.hpp"
 #include "rt/core/rt_capability.hpp"
@@ -279,28 +280,41 @@ void add_learning(console::CommandRegistry& reg, CellController& cell, console::
            {{"file", console::non_empty()}},
            1,
            1,
-           "load a knowledge base file (PKB or EKB)",
+           "load a knowledge base file (PKB or EKB) from the KB directory (the telemetry dir)",
            [&](const CommandCall& c) {
-             const std::filesystem::path file = c.args[0];
-             if (!std::filesystem::is_regular_file(file)) {
-               return Reply::error(ErrorCode::kBadArguments, "kb load: no file " + file.string());
+             std::filesystem::path file;
+             try {
+               file = confined_kb_path(s.kb_dir, c.args[0]);
+             } catch (const KbPathError& e) {
+               return Reply::error(ErrorCode::kNotAllowed, e.what());
              }
-             return console::start_job(jobs, "kb", [&cell, file](std::stop_token) {
-               cell.load_knowledge_base(file);
-               return "loaded " + file.string();
-             });
+             if (!std::filesystem::is_regular_file(file)) {
+               return Reply::error(ErrorCode::kBadArguments, "kb load: no file " + c.args[0]);
+             }
+             return console::start_job(jobs, "kb",
+                                       [&cell, file, name = c.args[0]](std::stop_token) {
+                                         cell.load_knowledge_base(file);
+                                         return "loaded " + name;
+                                       });
            }});
   reg.add({"kb save",
-           {{"file", console::non_empty()}},
+           {{"file", console::non_empty()}, {"--force", console::one_of({"--force"})}},
            1,
-           1,
-           "save the knowledge base (atomic write)",
+           2,
+           "save the knowledge base into the KB directory (atomic; --force replaces a non-KB file)",
            [&](const CommandCall& c) {
-             const std::filesystem::path file = c.args[0];
-             return console::start_job(jobs, "kb", [&cell, file](std::stop_token) {
-               cell.save_knowledge_base(file);
-               return "saved " + file.string();
-             });
+             std::filesystem::path file;
+             try {
+               file = confined_kb_path(s.kb_dir, c.args[0]);
+               check_kb_save_target(file, c.args.size() == 2);
+             } catch (const KbPathError& e) {
+               return Reply::error(ErrorCode::kNotAllowed, e.what());
+             }
+             return console::start_job(jobs, "kb",
+                                       [&cell, file, name = c.args[0]](std::stop_token) {
+                                         cell.save_knowledge_base(file);
+                                         return "saved " + name;
+                                       });
            }});
   reg.add_simple("kb show", "knowledge base size, PKB and learnt pairs",
                  [&](const CommandCall&) { return ok(cell.status_line()); });

@@ -29,6 +29,7 @@ struct ConsoleSession {
   std::string last_job = "none";   // the last finished job's outcome, for `result`
   std::filesystem::path config_dir;
   std::filesystem::path out_dir;  // campaign reports go to out_dir/campaign-NNN-NAME/
+  std::filesystem::path kb_dir;   // `kb load|save FILE` stay inside it (the telemetry dir)
 
   /// The JobRunner's publish hook calls this with every job's end ("done ..." / "failed ...").
   void record_job(std::string_view topic, std::string_view outcome);

@@ -87,6 +87,7 @@ int RunCommand::run() {
     ConsoleSession session;
     session.config_dir = config_dir;
     session.out_dir = out_dir_;
+    session.kb_dir = out_dir_;  // where the EKB is saved: the console's KB directory
     console::JobRunner jobs([&server, &session](std::string_view topic, std::string_view text) {
       session.record_job(topic, text);
       if (server) server->publish_event(topic, text);

@@ -46,8 +46,10 @@ void read_alter(TomlReader r, AlterConfig& c) {
   r.integer("baud", c.baud, 1200, 921600);
   r.number("period_ms", c.period_ms, 1, 1000);
   r.number("near_miss_fraction", c.near_miss_fraction, 0.05, 1.0);
-  r.number("max_linear_mm", c.max_linear_mm, 0.0, 5);
-  r.number("max_angular_deg", c.max_angular_deg, 0.0, 5);
+  // A clamp of 0 would send every increment as zero: the arm never moves and every insertion
+  // times out. The floor is a quarter of the BRIEF's smallest step (0.4 mm, 0.2 deg).
+  r.number("max_linear_mm", c.max_linear_mm, 0.1, 5);
+  r.number("max_angular_deg", c.max_angular_deg, 0.05, 5);
   r.reject_unknown_keys();
 }
 
@@ -73,6 +75,16 @@ void read_nnc(TomlReader r, NncConfig& c) {
   r.text("ekb_file", c.ekb_file);
   r.reject_unknown_keys();
   if (c.profile.empty()) r.fail("profile", "must not be empty");
+  if (c.kb.empty()) r.fail("kb", "must not be empty");
+  // The EKB is saved in the telemetry directory under this name: a plain file name, so a
+  // value like "../../x" or "/etc/x" is caught here and not at the first save.
+  const std::filesystem::path ekb(c.ekb_file);
+  if (c.ekb_file.empty() || ekb.has_parent_path() || ekb.is_absolute() || c.ekb_file == "." ||
+      c.ekb_file == ".." || c.ekb_file.find('/') != std::string::npos) {
+    r.fail("ekb_file",
+           "must be a plain file name in the telemetry directory (no '/', '..'), got \"" +
+               c.ekb_file + "\"");
+  }
 }
 
 void read_console(TomlReader r, ConsoleConfig& c) {
@@ -110,6 +122,7 @@ RacConfig load_rac_config(const std::filesystem::path& file) {
   TomlReader t = r.table("telemetry");
   t.text("dir", c.telemetry.dir);
   t.reject_unknown_keys();
+  if (c.telemetry.dir.empty()) t.fail("dir", "must not be empty");
   r.reject_unknown_keys();
   return c;
 }

@@ -72,6 +72,7 @@ std::string val_fault(const InjectSpec& spec, std::uint64_t cycles_ahead) {
     case FaultKind::kLineBreak: return "break" + at;
     case FaultKind::kValSilent: return "silent" + at;
     case FaultKind::kValEStop: return "estop" + at;
+    case FaultKind::kOversizeFrame: return "oversize" + at + ":10240";
     default: return "";
   }
 }
@@ -139,6 +140,11 @@ CellController::CellController(const RacConfig& config, CellProfile profile,
       capture_(sampler_, clock_, capture_config(config.sensor, sampler_rate(config.sensor, clock_))),
       pending_insertion_(config.insertion) {
   std::filesystem::create_directories(out_dir_);
+  // A save killed half-way (SIGKILL, power) leaves its hidden temporary; the EKB itself is
+  // whole (the rename is atomic). Clear those of dead processes so they do not pile up.
+  if (const auto stale = nnc::remove_stale_temporaries(out_dir_ / config_.nnc.ekb_file)) {
+    log_event("removed " + std::to_string(stale) + " stale knowledge-base temporary file(s)");
+  }
   alter_ = std::make_unique<AlterScheduler>(alter_config(config.alter, config.alter.baud),
                                             links_.alter, clock_, commands_, completions_,
                                             link_status_, &link_events_);
@@ -345,13 +351,15 @@ void CellController::log_link_counters() {
       buf, sizeof buf,
       "link counters: sessions=%llu requests=%llu repeated=%llu aborts=%llu "
       "bad_messages=%llu rx_frames=%llu rx_garbage=%llu rx_bad_check=%llu "
-      "rx_truncated=%llu",
+      "rx_truncated=%llu rx_bad_escape=%llu rx_oversize=%llu",
       static_cast<unsigned long long>(s.sessions), static_cast<unsigned long long>(s.requests),
       static_cast<unsigned long long>(s.repeated), static_cast<unsigned long long>(s.aborts),
       static_cast<unsigned long long>(s.bad_messages), static_cast<unsigned long long>(s.rx.frames),
       static_cast<unsigned long long>(s.rx.garbage_bytes),
       static_cast<unsigned long long>(s.rx.bad_check),
-      static_cast<unsigned long long>(s.rx.truncated));
+      static_cast<unsigned long long>(s.rx.truncated),
+      static_cast<unsigned long long>(s.rx.bad_escape),
+      static_cast<unsigned long long>(s.rx.oversize));
   log_event(buf);
 }
 

@@ -17,13 +17,14 @@ struct KindRule {
   bool needs_step;
   Arg arg;
 };
-constexpr std::array<KindRule, 12> kRules{{
+constexpr std::array<KindRule, 13> kRules{{
     {FaultKind::kAlterStall, "alter-stall", true, false, false, Arg::kMillis},
     {FaultKind::kAlterSqueeze, "alter-squeeze", true, false, false, Arg::kMillis},
     {FaultKind::kFrameCorrupt, "frame-corrupt", true, false, false, Arg::kNone},
     {FaultKind::kGarbage, "garbage", true, false, false, Arg::kNone},
     {FaultKind::kDropRequest, "drop-request", true, false, false, Arg::kNone},
     {FaultKind::kValEStop, "val-estop", true, false, false, Arg::kNone},
+    {FaultKind::kOversizeFrame, "oversize-frame", true, false, false, Arg::kNone},
     {FaultKind::kLineBreak, "line-break", false, true, true, Arg::kNone},
     {FaultKind::kValSilent, "val-silent", false, true, true, Arg::kNone},
     {FaultKind::kSensorFreeze, "sensor-freeze", false, true, true, Arg::kMillis},

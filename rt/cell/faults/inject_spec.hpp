@@ -13,6 +13,7 @@
 //   garbage         cycle               -       VAL sends 64 garbage bytes before that request
 //   drop-request    cycle               -       VAL skips that request
 //   val-estop       cycle               -       VAL's e-stop: VAL aborts ALTER with "e-stop"
+//   oversize-frame  cycle               -       VAL sends a 10240-byte frame before that request
 //   line-break      insertion,step      -       the ALTER line is closed
 //   val-silent      insertion,step      -       VAL stops sending requests (that session)
 //   sensor-freeze   insertion,step      ms      the JR3 DSP stops updating for that long
@@ -62,6 +63,7 @@ enum class FaultKind : std::uint8_t {
   kDrift,
   kNncStall,
   kValEStop,
+  kOversizeFrame,
 };
 
 /// Most repetitions one spec's count=N may ask for.
