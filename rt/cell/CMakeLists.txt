@@ -7,6 +7,7 @@ add_library(rac_cell STATIC
   campaign/campaign_runner.cpp
   campaign/cellsim_process.cpp
   campaign/simulated_cell.cpp
+  config/kb_paths.cpp
   config/learning_profile_file.cpp
   config/rac_config.cpp
   config/toml_reader.cpp
@@ -20,6 +21,7 @@ add_library(rac_cell STATIC
   insertion/learning_guards.cpp
   insertion/oscillation_detector.cpp
   faults/inject_spec.cpp
+  safety/motion_envelope.cpp
   safety/safety.cpp
 )
 target_include_directories(rac_cell PUBLIC ${PROJECT_SOURCE_DIR})
