@@ -61,6 +61,15 @@ void report_cycle(val::CycleResult r, const val::ValSimulator& val) {
   if (what != nullptr) {
     std::cerr << "cellsim: ALTER " << what << " at cycle " << val.stats().cycles << std::endl;
   }
+  if (r == val::CycleResult::kApplied && val.last_cycle_timing().missed_reply_delay >= 0) {
+    char line[200];
+    std::snprintf(line, sizeof line,
+                  "cellsim: the reply VAL missed came at cycle %llu, %.3f ms beyond the wire time "
+                  "after its first request (host turnaround + transport)",
+                  static_cast<unsigned long long>(val.stats().cycles),
+                  rt::to_millis(val.last_cycle_timing().missed_reply_delay));
+    std::cout << line << std::endl;
+  }
   if (r == val::CycleResult::kLate) {
     // Who was late: VAL's own lateness is already taken off; what is left beyond the wire time
     // is the host's turnaround plus the transport (the host logs its turnaround for the cycle).

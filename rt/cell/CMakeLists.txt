@@ -37,3 +37,6 @@ target_link_libraries(rac PRIVATE rac_cell CLI11::CLI11 rac_warnings)
 
 add_executable(rac-latency tools/rac_latency.cpp)
 target_link_libraries(rac-latency PRIVATE rac_cell CLI11::CLI11 rac_warnings)
+
+add_executable(rac-stale-probe tools/rac_stale_probe.cpp)
+target_link_libraries(rac-stale-probe PRIVATE rac_cell CLI11::CLI11 rac_warnings)

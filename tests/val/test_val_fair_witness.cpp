@@ -190,7 +190,7 @@ TEST(FairWitness, AReplyThatWaitedForVALsOwnCpuIsSimulatorLagNotALateReply) {
                     "VAL, waited): VAL's own lag could not be staged on this run";
   }
   EXPECT_EQ(val.stats().late, 0U);
-  EXPECT_EQ(val.stats().aborts, 0U);
+  EXPECT_NE(val.stats().last_abort, AbortCode::kReplyTimeout);  // (the test's own ABORT ends it)
   EXPECT_GE(val.stats().sim_lag, static_cast<std::uint64_t>(lagged));
   EXPECT_GE(val.stats().sim_lag_max, 30 * rt::kNanosPerMilli);
   EXPECT_NE(val.status_line().find(" sim_lag="), std::string::npos);
@@ -238,22 +238,24 @@ TEST(FairWitness, AReplyHeldInTheTransportIsLateWithItsDelayAndNoSimulatorLag) {
   ValSimulator val({}, val_link.take_master(), supervisor.take_master(), rt::real_clock(),
                    TimingMode::kRealTime);
   // The handshake's acknowledgement goes through the relay too (35 ms, inside VAL's 500 ms).
-  const auto cycles = run_val(val, 1, -1);
-  ASSERT_EQ(cycles.size(), 1U);
+  const auto cycles = run_val(val, 2, -1);
+  ASSERT_EQ(cycles.size(), 2U);
   const CycleRecord& c = cycles[0];
   if (host.turnaround_ns.load() > 5 * rt::kNanosPerMilli ||
       c.timing.own_lag > 5 * rt::kNanosPerMilli) {
     GTEST_SKIP() << "the machine stalled the host (" << host.turnaround_ns.load() / 1000
                  << " us) or VAL (" << c.timing.own_lag / 1000 << " us): not the case staged here";
   }
+  // The first request's reply is held past VAL's deadline: late, and VAL repeats...
   EXPECT_EQ(c.result, CycleResult::kLate);
-  EXPECT_EQ(val.stats().late, 1U);
   EXPECT_EQ(val.stats().sim_lag, 0U);
-  // Reported as a delay beyond the wire time (host turnaround + transport), the host's part
-  // being its own small turnaround: the transport held it.
-  EXPECT_GE(c.timing.beyond_wire, kRelayHold - 2 * rt::kNanosPerMilli);
+  // ...then it arrives during the repeat's cycle, and VAL reports how long it took beyond the
+  // wire time: the relay's hold, while the host's own turnaround stayed tiny (the transport).
+  EXPECT_EQ(cycles[1].result, CycleResult::kApplied);
+  EXPECT_GE(cycles[1].timing.missed_reply_delay, kRelayHold - 2 * rt::kNanosPerMilli);
   EXPECT_GE(val.stats().late_delay_max, kRelayHold - 2 * rt::kNanosPerMilli);
-  EXPECT_LT(c.timing.own_lag, 5 * rt::kNanosPerMilli);
+  EXPECT_NE(val.status_line().find(" late_delay_max_us="), std::string::npos);
+  EXPECT_LT(host.turnaround_ns.load(), 5 * rt::kNanosPerMilli);
 }
 
 TEST(FairWitness, AHostThatRepliesLateIsStillLateAndRepeated) {

@@ -307,10 +307,20 @@ bool ValSimulator::await_reply_real(rt::Nanos t0, rt::Nanos deadline, PathReply&
   timing_.deadline = deadline - t0;
   timing_.own_lag = lost;
   stats_.sim_lag_max = std::max(stats_.sim_lag_max, lost);
-  if (arrival < 0) return false;
+  if (arrival < 0) {
+    if (missed_since_ < 0) missed_since_ = request_done_;  // (own time: nothing lost yet then)
+    return false;
+  }
   timing_.reply_read = clock_.now() - t0;
   timing_.reply_arrival = arrival - t0;
-  timing_.beyond_wire = arrival - request_done_ - config_.alter.wire_time(reply_frame_bytes_seen_);
+  const rt::Nanos reply_wire = config_.alter.wire_time(reply_frame_bytes_seen_);
+  timing_.beyond_wire = arrival - request_done_ - reply_wire;
+  if (missed_since_ >= 0) {
+    // The reply to a request VAL had to repeat: how long it took through host and transport.
+    timing_.missed_reply_delay = arrival - missed_since_ - reply_wire;
+    stats_.late_delay_max = std::max(stats_.late_delay_max, timing_.missed_reply_delay);
+    missed_since_ = -1;
+  }
   const bool on_time = arrival <= deadline;
   if (on_time && arrival + lost > deadline) ++stats_.sim_lag;
   if (!on_time) stats_.late_delay_max = std::max(stats_.late_delay_max, timing_.beyond_wire);
@@ -430,6 +440,7 @@ CycleResult ValSimulator::finish_cycle(bool on_time, const PathReply& reply) {
 
 CycleResult ValSimulator::end_session(std::optional<AbortCode> abort) {
   active_ = false;
+  missed_since_ = -1;  // a reply still owed belongs to this session
   if (abort) {
     send_message(Abort{*abort, seq_, last_applied_});
     ++stats_.aborts;

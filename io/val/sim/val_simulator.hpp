@@ -97,8 +97,10 @@ struct CycleTiming {
   rt::Nanos reply_read = -1;       // the reply's last byte read
   rt::Nanos reply_arrival = -1;    // the reply's modelled arrival at VAL
   rt::Nanos deadline = -1;
-  rt::Nanos own_lag = 0;       // VAL's own wake-up lateness on the reply (not charged) [ns]
-  rt::Nanos beyond_wire = -1;  // reply arrival - request end - reply wire time [ns]
+  rt::Nanos own_lag = 0;              // VAL's own wake-up lateness on the reply (not charged) [ns]
+  rt::Nanos beyond_wire = -1;         // reply arrival - request end - reply wire time [ns]
+  rt::Nanos missed_reply_delay = -1;  // a reply missed earlier that came now: its delay
+                                      // beyond the wire time after its first request [ns]
 };
 
 /// One applied reply, in order (the motion history tests check for duplicates and gaps).
@@ -231,7 +233,8 @@ class ValSimulator {
   CycleTiming timing_;
   std::optional<rt::RunDelayProbe> run_delay_;  // of the thread that drives cycles (kRealTime)
   rt::Nanos reply_lag_ = 0;                     // own lateness on the read that completed a reply
-  rt::Nanos request_done_ = 0;                  // clock time the request's last byte was written
+  rt::Nanos missed_since_ = -1;  // own-time end of the first request still unanswered (late)
+  rt::Nanos request_done_ = 0;   // clock time the request's last byte was written
   std::size_t last_request_bytes_ = kNominalRequestFrame;
   std::uint64_t junk_seed_ = 0x2545F4914F6CDD1DULL;
 };

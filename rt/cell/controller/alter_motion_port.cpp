@@ -5,6 +5,8 @@ namespace {
 // How often the worker looks at the completion channel while it waits. On the simulated
 // clock this is also the worker's tick as a lock-step participant.
 constexpr rt::Nanos kPoll = rt::kNanosPerMilli;
+// Requests VAL may make after a command is posted before it is taken as lost (10 periods).
+constexpr std::uint64_t kConfirmRequests = 10;
 }  // namespace
 
 Pose to_pose(const val::Pose& p) {
@@ -15,8 +17,8 @@ Pose to_pose(const val::Pose& p) {
 
 AlterMotionPort::AlterMotionPort(rt::SpscChannel<MotionCommand>& commands,
                                  rt::SpscChannel<MotionCompletion>& completions,
-                                 rt::Mailbox<LinkStatus>& status, Safety& safety,
-                                 rt::Clock& clock, rt::Nanos confirm_timeout)
+                                 rt::Mailbox<LinkStatus>& status, Safety& safety, rt::Clock& clock,
+                                 rt::Nanos confirm_timeout)
     : commands_(commands),
       completions_(completions),
       status_(status),
@@ -33,8 +35,19 @@ std::optional<Pose> AlterMotionPort::move(const Pose& increment) {
   MotionCommand cmd{seq, val::Increment{increment[0], increment[1], increment[2], increment[3],
                                         increment[4], increment[5]}};
   if (!commands_.try_push(cmd)) return std::nullopt;  // never happens: one command at a time
+  // Lost after confirm_timeout if the link went on without taking it (VAL asked again and
+  // again) or left the active state; while the link is active but no request at all came, the
+  // ALTER side itself stalled (on this VM a CPU stops for tens of ms): wait up to 10 times
+  // longer before calling it lost (the host's silence rule judges VAL meanwhile).
+  const std::uint64_t requests_before = status_.read().requests;
   const rt::Nanos give_up = clock_.now() + confirm_timeout_;
-  while (clock_.now() < give_up) {
+  const rt::Nanos backstop = clock_.now() + 10 * confirm_timeout_;
+  for (;;) {
+    if (clock_.now() >= give_up) {
+      const LinkStatus& st = status_.read();
+      const bool link_went_on = st.requests >= requests_before + kConfirmRequests;
+      if (link_went_on || st.state != LinkState::kActive || clock_.now() >= backstop) break;
+    }
     while (auto c = completions_.try_pop()) {
       if (c->command_seq != seq) continue;
       if (c->clamped) ++clamped_;

@@ -50,8 +50,12 @@ rt::Nanos SteadyStateCapture::shave_for(const RequestGrid& grid, rt::Nanos settl
   const rt::Nanos end = settled + config_.window_time;
   const rt::Nanos since = end - grid.last_request;
   if (since < 0) return 0;
-  const rt::Nanos to_next = (grid.period - since % grid.period) % grid.period;
-  return to_next < grid.margin ? grid.margin - to_next : 0;
+  // The latest instant `margin` before a request that is not after the nominal end: the next
+  // request if it is due within `margin`, else the one just before the end.
+  const rt::Nanos since_prev = since % grid.period;  // the last request before the end
+  const rt::Nanos to_next = grid.period - since_prev;
+  const rt::Nanos shave = to_next <= grid.margin ? grid.margin - to_next : since_prev + grid.margin;
+  return shave <= 2 * grid.margin ? shave : 0;  // a small trim only; else the next request
 }
 
 SpatialPattern SteadyStateCapture::capture(const RequestGrid& grid) noexcept {

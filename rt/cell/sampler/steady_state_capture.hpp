@@ -54,9 +54,10 @@ class SteadyStateCapture {
 
   /// Blocks until the pattern is taken (see above). Call right after the move ends.
   /// With a request grid, the fixed wait (settle + window) that would end less than
-  /// `margin` before a request ends `margin` before it instead: the settle is at most
-  /// `margin` shorter, and the next command is sent one period sooner. With margin 0 (the
-  /// simulated clock, where the caller's work takes no time) nothing changes.
+  /// `margin` before a request, or just after one (within `margin`), ends `margin` before
+  /// that request instead: the settle is at most 2 x `margin` shorter, and the command that
+  /// follows catches that request instead of waiting a period for the next. With margin 0
+  /// (the simulated clock, where the caller's work takes no time) nothing changes.
   SpatialPattern capture(const RequestGrid& grid = {}) noexcept;
 
   [[nodiscard]] const CaptureConfig& config() const noexcept { return config_; }
