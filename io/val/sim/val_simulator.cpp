@@ -241,11 +241,19 @@ void ValSimulator::send_request(rt::Nanos t0) {
   const EncodeResult e =
       encode_framed(PathRequest{repeat_, seq_, last_applied_, status, pose}, frame);
   write_junk(cycle_);
+  request_intact_ = false;  // until it is written whole: the host cannot answer it otherwise
   if (!e.ok() || faults_.find(FaultKind::kDrop, cycle_) != nullptr) return;
   std::size_t n = e.size;
   last_request_bytes_ = n;
-  if (faults_.find(FaultKind::kBadCheck, cycle_) != nullptr) frame[n - 1] ^= 0x5A;
-  if (faults_.find(FaultKind::kTruncate, cycle_) != nullptr) n /= 2;
+  request_intact_ = true;
+  if (faults_.find(FaultKind::kBadCheck, cycle_) != nullptr) {
+    frame[n - 1] ^= 0x5A;
+    request_intact_ = false;
+  }
+  if (faults_.find(FaultKind::kTruncate, cycle_) != nullptr) {
+    n /= 2;
+    request_intact_ = false;
+  }
   ++stats_.requests;
   if (repeat_) ++stats_.repeats;
   const rt::Nanos bt = config_.alter.byte_time();
@@ -336,8 +344,9 @@ bool ValSimulator::await_reply(rt::Nanos t0, rt::Nanos deadline, PathReply& repl
   std::array<std::uint8_t, 512> buf{};
   while (active_ && arrival < 0) {
     if (rt::real_clock().now() >= wait_end) {
-      // Lock-step: a host slow in real time is waited for; only a host that is gone is not.
-      if (!peer_alive_()) break;
+      // Lock-step: a host slow in real time is waited for; only a host that is gone, or one
+      // that got no request it could answer (dropped, corrupt, truncated), is not.
+      if (!request_intact_ || !peer_alive_()) break;
       wait_end = rt::real_clock().now() + config_.lockstep_liveness_poll;
     }
     if (!poll_until(wait_end, true)) continue;

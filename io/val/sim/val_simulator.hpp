@@ -233,6 +233,7 @@ class ValSimulator {
   CycleTiming timing_;
   std::optional<rt::RunDelayProbe> run_delay_;  // of the thread that drives cycles (kRealTime)
   rt::Nanos reply_lag_ = 0;                     // own lateness on the read that completed a reply
+  bool request_intact_ = true;                  // this cycle's request reached the line whole
   rt::Nanos missed_since_ = -1;  // own-time end of the first request still unanswered (late)
   rt::Nanos request_done_ = 0;   // clock time the request's last byte was written
   std::size_t last_request_bytes_ = kNominalRequestFrame;

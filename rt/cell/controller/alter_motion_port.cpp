@@ -45,8 +45,10 @@ std::optional<Pose> AlterMotionPort::move(const Pose& increment) {
   for (;;) {
     if (clock_.now() >= give_up) {
       const LinkStatus& st = status_.read();
+      // The link's own fault (silence, VAL's abort, a broken line) names the cause itself.
+      if (st.state != LinkState::kActive) return std::nullopt;
       const bool link_went_on = st.requests >= requests_before + kConfirmRequests;
-      if (link_went_on || st.state != LinkState::kActive || clock_.now() >= backstop) break;
+      if (link_went_on || clock_.now() >= backstop) break;
     }
     while (auto c = completions_.try_pop()) {
       if (c->command_seq != seq) continue;
