@@ -241,11 +241,19 @@ void ValSimulator::send_request(rt::Nanos t0) {
   const EncodeResult e =
       encode_framed(PathRequest{repeat_, seq_, last_applied_, status, pose}, frame);
   write_junk(cycle_);
+  request_intact_ = false;  // until it is written whole: the host cannot answer it otherwise
   if (!e.ok() || faults_.find(FaultKind::kDrop, cycle_) != nullptr) return;
   std::size_t n = e.size;
   last_request_bytes_ = n;
-  if (faults_.find(FaultKind::kBadCheck, cycle_) != nullptr) frame[n - 1] ^= 0x5A;
-  if (faults_.find(FaultKind::kTruncate, cycle_) != nullptr) n /= 2;
+  request_intact_ = true;
+  if (faults_.find(FaultKind::kBadCheck, cycle_) != nullptr) {
+    frame[n - 1] ^= 0x5A;
+    request_intact_ = false;
+  }
+  if (faults_.find(FaultKind::kTruncate, cycle_) != nullptr) {
+    n /= 2;
+    request_intact_ = false;
+  }
   ++stats_.requests;
   if (repeat_) ++stats_.repeats;
   const rt::Nanos bt = config_.alter.byte_time();
@@ -307,10 +315,20 @@ bool ValSimulator::await_reply_real(rt::Nanos t0, rt::Nanos deadline, PathReply&
   timing_.deadline = deadline - t0;
   timing_.own_lag = lost;
   stats_.sim_lag_max = std::max(stats_.sim_lag_max, lost);
-  if (arrival < 0) return false;
+  if (arrival < 0) {
+    if (missed_since_ < 0) missed_since_ = request_done_;  // (own time: nothing lost yet then)
+    return false;
+  }
   timing_.reply_read = clock_.now() - t0;
   timing_.reply_arrival = arrival - t0;
-  timing_.beyond_wire = arrival - request_done_ - config_.alter.wire_time(reply_frame_bytes_seen_);
+  const rt::Nanos reply_wire = config_.alter.wire_time(reply_frame_bytes_seen_);
+  timing_.beyond_wire = arrival - request_done_ - reply_wire;
+  if (missed_since_ >= 0) {
+    // The reply to a request VAL had to repeat: how long it took through host and transport.
+    timing_.missed_reply_delay = arrival - missed_since_ - reply_wire;
+    stats_.late_delay_max = std::max(stats_.late_delay_max, timing_.missed_reply_delay);
+    missed_since_ = -1;
+  }
   const bool on_time = arrival <= deadline;
   if (on_time && arrival + lost > deadline) ++stats_.sim_lag;
   if (!on_time) stats_.late_delay_max = std::max(stats_.late_delay_max, timing_.beyond_wire);
@@ -326,8 +344,9 @@ bool ValSimulator::await_reply(rt::Nanos t0, rt::Nanos deadline, PathReply& repl
   std::array<std::uint8_t, 512> buf{};
   while (active_ && arrival < 0) {
     if (rt::real_clock().now() >= wait_end) {
-      // Lock-step: a host slow in real time is waited for; only a host that is gone is not.
-      if (!peer_alive_()) break;
+      // Lock-step: a host slow in real time is waited for; only a host that is gone, or one
+      // that got no request it could answer (dropped, corrupt, truncated), is not.
+      if (!request_intact_ || !peer_alive_()) break;
       wait_end = rt::real_clock().now() + config_.lockstep_liveness_poll;
     }
     if (!poll_until(wait_end, true)) continue;
@@ -430,6 +449,7 @@ CycleResult ValSimulator::finish_cycle(bool on_time, const PathReply& reply) {
 
 CycleResult ValSimulator::end_session(std::optional<AbortCode> abort) {
   active_ = false;
+  missed_since_ = -1;  // a reply still owed belongs to this session
   if (abort) {
     send_message(Abort{*abort, seq_, last_applied_});
     ++stats_.aborts;

@@ -17,6 +17,8 @@ Pose as_clamped(const Pose& increment, double max_linear, double max_angular) no
   }
   return out;
 }
+// Requests VAL may make after a command is posted before it is taken as lost (10 periods).
+constexpr std::uint64_t kConfirmRequests = 10;
 }  // namespace
 
 Pose to_pose(const val::Pose& p) {
@@ -70,8 +72,21 @@ std::optional<Pose> AlterMotionPort::move(const Pose& increment) {
   MotionCommand cmd{seq, val::Increment{increment[0], increment[1], increment[2], increment[3],
                                         increment[4], increment[5]}};
   if (!commands_.try_push(cmd)) return std::nullopt;  // never happens: one command at a time
+  // Lost after confirm_timeout if the link went on without taking it (VAL asked again and
+  // again) or left the active state; while the link is active but no request at all came, the
+  // ALTER side itself stalled (on this VM a CPU stops for tens of ms): wait up to 10 times
+  // longer before calling it lost (the host's silence rule judges VAL meanwhile).
+  const std::uint64_t requests_before = status_.read().requests;
   const rt::Nanos give_up = clock_.now() + confirm_timeout_;
-  while (clock_.now() < give_up) {
+  const rt::Nanos backstop = clock_.now() + 10 * confirm_timeout_;
+  for (;;) {
+    if (clock_.now() >= give_up) {
+      const LinkStatus& st = status_.read();
+      // The link's own fault (silence, VAL's abort, a broken line) names the cause itself.
+      if (st.state != LinkState::kActive) return std::nullopt;
+      const bool link_went_on = st.requests >= requests_before + kConfirmRequests;
+      if (link_went_on || clock_.now() >= backstop) break;
+    }
     while (auto c = completions_.try_pop()) {
       if (c->command_seq != seq) continue;
       if (c->clamped) ++clamped_;
