@@ -22,11 +22,17 @@ set(RAC_SANITIZE "" CACHE STRING "Sanitizer build: '', 'address' (ASan+UBSan) or
 
 include(cmake/RacWarnings.cmake)
 include(cmake/RacDependencies.cmake)
+include(cmake/RacVersion.cmake)
+include(GNUInstallDirs)
+
+add_subdirectory(cli)  # rac_cli: --version, exit codes, --help shared by every tool
 
 add_subdirectory(rt/core)
 add_subdirectory(nnc)
 add_subdirectory(io)
 add_subdirectory(rt/cell)
+
+include(cmake/RacInstall.cmake)  # install rules, find_package(rac) export, the Debian package
 
 if(RAC_BUILD_TESTS)
   enable_testing()

@@ -16,6 +16,8 @@ find_package(tomlplusplus 3 REQUIRED)
 find_package(CLI11 2 REQUIRED)
 find_package(spdlog 1.10 REQUIRED)
 pkg_check_modules(LIBEDIT REQUIRED IMPORTED_TARGET libedit)
+# libsystemd: the daemon's sd_notify (READY, WATCHDOG) under systemd's Type=notify.
+pkg_check_modules(LIBSYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 # nlohmann/json: reports and status documents (never on a real-time thread).
 find_package(nlohmann_json 3 REQUIRED)
 

@@ -20,7 +20,8 @@ add_library(rac_nnc STATIC
   slope_encoder.cpp
   text_fields.cpp
 )
-target_include_directories(rac_nnc PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(rac_nnc PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/rac>)
 target_link_libraries(rac_nnc PUBLIC Eigen3::Eigen rac_rt_core PRIVATE rac_warnings)
 
 

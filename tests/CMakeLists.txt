@@ -35,3 +35,5 @@ foreach(layer nnc jr3 val sim cell console)
   endif()
 endforeach()
 add_subdirectory(app)
+add_subdirectory(report)   # report.json against docs/report.schema.json, strict CSV traces, rac plot
+add_subdirectory(install)  # the Debian package, DESTDIR install, find_package(rac)

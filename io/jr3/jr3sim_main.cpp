@@ -11,7 +11,8 @@
 // Offline mode (--replay IN --filter K --out OUT): runs as fast as it can and writes, for each
 // 8 kHz sample, what filter[K] shows (lb, lb·in, through the DSP's counts and full scales).
 //
-// Exit status: 0 done, 1 bad input (the message names the file/line/field), 2 runtime failure.
+// Exit status: 0 done, 1 runtime failure, 2 usage: a bad option or bad input (the message names
+// the file/line/field).
 #include <sys/mman.h>
 #include <sys/prctl.h>
 #include <unistd.h>
@@ -25,6 +26,7 @@
 #include <optional>
 #include <vector>
 
+#include "cli/cli.hpp"
 #include "io/jr3/csv_replay.hpp"
 #include "io/jr3/dsp_emulator.hpp"
 #include "io/jr3/dsp_script.hpp"
@@ -154,6 +156,7 @@ int run_live(const Options& o) {
 int main(int argc, char** argv) {
   Options o;
   CLI::App app{"jr3sim - the simulated JR3 receiver DSP (shared memory, 8 kHz)"};
+  rac::cli::prepare(app, "jr3sim");
   app.add_option("--shm", o.shm, "live mode: create this POSIX shm data area (\"/name\")");
   app.add_option("--sim-clock", o.sim_clock,
                  "pace on this lock-step SimClock instead of real time");
@@ -169,20 +172,20 @@ int main(int argc, char** argv) {
   app.add_option("--cpu", o.cpu, "live: pin to this CPU")->check(CLI::Range(-1, 1023));
   app.add_option("--priority", o.priority, "live: SCHED_FIFO priority (0: normal)")
       ->check(CLI::Range(0, 99));
-  CLI11_PARSE(app, argc, argv);
+  RAC_CLI_PARSE(app, argc, argv);
 
   const bool offline = !o.out.empty();
   if (offline && (o.replay.empty() || o.filter < 0)) {
     std::cerr << "jr3sim: --out needs --replay IN.csv and --filter K\n";
-    return 1;
+    return rac::cli::kUsage;
   }
   if (!offline && o.shm.empty()) {
     std::cerr << "jr3sim: give --shm NAME (live) or --replay IN --filter K --out OUT (offline)\n";
-    return 1;
+    return rac::cli::kUsage;
   }
   if (!o.sim_clock.empty() && o.rate_hz <= 0) {
     std::cerr << "jr3sim: --rate 0 (free run) cannot be paced by --sim-clock\n";
-    return 1;
+    return rac::cli::kUsage;
   }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
@@ -190,12 +193,12 @@ int main(int argc, char** argv) {
     return offline ? run_offline(o) : run_live(o);
   } catch (const rac::jr3::CsvError& e) {
     std::cerr << "jr3sim: " << e.what() << "\n";
-    return 1;
+    return rac::cli::kUsage;
   } catch (const rac::jr3::ScriptError& e) {
     std::cerr << "jr3sim: " << e.what() << "\n";
-    return 1;
+    return rac::cli::kUsage;
   } catch (const std::exception& e) {
     std::cerr << "jr3sim: " << e.what() << "\n";
-    return 2;
+    return rac::cli::kFailure;
   }
 }

@@ -8,6 +8,20 @@
 //     works on a plain file of the right size, which is how it is tested without root.
 // Setup-time only (allocates, makes syscalls). Each mapping unmaps on destruction; the
 // creator of an shm segment also unlinks its name.
+//
+// A real card (open_pci_sensor) is checked before anything is written to it: the PCI vendor
+// and device ids must be a JR3 receiver's (vendor 0x1762; devices 0x3111..0x3114, 0x1111 as
+// comedi's jr3_pci lists them), the sensor index within its channels, and the DSP's units word
+// lb / lb·in (the controller's limits and knowledge base are in lb; any other unit is
+// refused, not converted). Every error names the configuration key that gave the address.
+//
+// Firmware and access (docs in README "On a PREEMPT_RT host"): the card's DSPs run only after
+// their firmware is loaded, which the kernel's comedi jr3_pci driver does at probe time
+// (jr3pci.idm from linux-firmware; `modprobe jr3_pci`); its data area is then live and RAC
+// maps the BAR (resource0) through sysfs. That file is root's: a udev rule gives it to group
+// rac (config/deploy/99-rac-serial.rules has the line), so the `rac` user maps it unprivileged.
+#include <filesystem>
+#include <stdexcept>
 #include <string>
 
 #include "io/jr3/data_area.hpp"
@@ -37,5 +51,36 @@ constexpr std::size_t pci_data_area_offset(int sensor) {
 MappedArea map_pci_area(const std::string& resource_path, int sensor = 0);
 /// "/sys/bus/pci/devices/<address>/resource0" for a PCI address like "0000:03:00.0".
 std::string pci_resource_path(const std::string& pci_address);
+
+/// A card that is not, or not usable as, the JR3 receiver the configuration names.
+class Jr3CardError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+inline constexpr std::uint16_t kJr3PciVendor = 0x1762;
+
+/// What sysfs says about the PCI function at an address.
+struct PciCardIdentity {
+  std::uint16_t vendor = 0;
+  std::uint16_t device = 0;
+  int channels = 0;  // sensors the receiver serves (0: not a JR3 receiver)
+};
+
+/// Channels of a JR3 receiver with this device id (comedi jr3_pci's table), 0 if none.
+[[nodiscard]] int jr3_channels(std::uint16_t device) noexcept;
+
+/// Reads `sysfs_devices`/ADDRESS/{vendor,device}. @throw Jr3CardError ("sensor.pci_device =
+/// 0000:03:00.0: no such PCI device (...)", "... is vendor 0x8086, not JR3 (0x1762)", ...)
+/// where `config_key` names the setting that gave the address.
+[[nodiscard]] PciCardIdentity identify_pci_card(
+    const std::string& pci_address, const std::string& config_key,
+    const std::filesystem::path& sysfs_devices = "/sys/bus/pci/devices");
+
+/// The checked way to a real card: identify_pci_card, the sensor index within its channels,
+/// map resource0, and a units word of lb / lb·in. @throw Jr3CardError naming `config_key`
+MappedArea open_pci_sensor(const std::string& pci_address, int sensor,
+                           const std::string& config_key,
+                           const std::filesystem::path& sysfs_devices = "/sys/bus/pci/devices");
 
 }  // namespace rac::jr3

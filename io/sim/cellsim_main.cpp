@@ -11,6 +11,7 @@
 #include <exception>
 #include <iostream>
 
+#include "cli/cli.hpp"
 #include "io/sim/cell_config.hpp"
 #include "io/sim/cell_process.hpp"
 #include "io/sim/config_error.hpp"
@@ -55,6 +56,7 @@ int run_probe(const ProbeOptions& o) {
 
 int main(int argc, char** argv) {
   CLI::App app{"cellsim: the simulated assembly cell (PUMA 761 under VAL II, JR3 sensor, parts)"};
+  rac::cli::prepare(app, "cellsim");
   app.require_subcommand(1);
 
   ProbeOptions probe;
@@ -105,7 +107,7 @@ int main(int argc, char** argv) {
   teach_cmd->add_option("--seed", teach.seed, "seed of the sensor physics");
   teach_cmd->add_flag("--prime", teach.prime, "add the 8 chamfer pairs (PKB')");
 
-  CLI11_PARSE(app, argc, argv);
+  RAC_CLI_PARSE(app, argc, argv);
   try {
     if (*probe_cmd) return run_probe(probe);
     if (*run_cmd) {

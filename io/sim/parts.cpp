@@ -3,6 +3,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "cli/install_paths.hpp"
+
 namespace rac::sim {
 namespace cd = config_detail;
 
@@ -88,10 +90,15 @@ std::filesystem::path find_config_dir(const std::filesystem::path& requested) {
     return requested;
   }
   if (fs::is_directory("config/cell")) return "config";
+  if (auto installed = cli::installed_config_dir("cell")) return *installed;
 #ifdef RAC_SOURCE_CONFIG_DIR
-  if (fs::is_directory(fs::path(RAC_SOURCE_CONFIG_DIR) / "cell")) return RAC_SOURCE_CONFIG_DIR;
+  if (cli::running_from(RAC_BUILD_BIN_DIR) &&
+      fs::is_directory(fs::path(RAC_SOURCE_CONFIG_DIR) / "cell")) {
+    return RAC_SOURCE_CONFIG_DIR;
+  }
 #endif
-  throw ConfigError("no configuration directory: neither ./config/cell nor the source tree's");
+  throw ConfigError(
+      "no configuration directory: neither ./config/cell nor the installed etc/rac/cell");
 }
 
 PartsConfig load_parts(const std::filesystem::path& config_dir, const std::string& name) {

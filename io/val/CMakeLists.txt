@@ -7,7 +7,8 @@ add_library(rac_io_val STATIC
   serial_line.cpp
   supervisor_terminal.cpp
 )
-target_include_directories(rac_io_val PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(rac_io_val PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/rac>)
 target_link_libraries(rac_io_val PUBLIC rac_rt_core Boost::boost PRIVATE rac_warnings)
 
 # rac_valsim: the simulated VAL II controller as a library (valsim's loop, and the simulated

@@ -3,32 +3,28 @@
 // "rac-nnc: FILE:LINE: what is wrong" on stderr.
 #include <iostream>
 
+#include "cli/cli.hpp"
 #include "nnc/errors.hpp"
 #include "nnc/tools/commands.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"rac-nnc: Fuzzy ARTMAP, ART-1 and knowledge-base tool of the RAC cell"};
+  rac::cli::prepare(app, "rac-nnc");
+  app.footer("Exit codes: 0 ok, 1 internal failure, 2 usage or malformed input.");
   app.require_subcommand(1);
   rac::nnc::tool::Runner run;
   rac::nnc::tool::add_art1(app, run);
   rac::nnc::tool::add_fam(app, run);
   rac::nnc::tool::add_kb(app, run);
   rac::nnc::tool::add_slopes(app, run);
+  RAC_CLI_PARSE(app, argc, argv);
   try {
-    app.parse(argc, argv);
     return run ? run() : 2;
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "rac-nnc: " << e.what() << " (see --help)\n";
-    return 2;
   } catch (const rac::nnc::NncError& e) {
     std::cerr << "rac-nnc: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {
     std::cerr << "rac-nnc: internal error: " << e.what() << "\n";
-    return 3;
+    return rac::cli::kFailure;
   }
 }

@@ -6,7 +6,9 @@ add_library(rac_cell STATIC
   campaign/campaign_report.cpp
   campaign/campaign_runner.cpp
   campaign/cellsim_process.cpp
+  campaign/run_identity.cpp
   campaign/simulated_cell.cpp
+  campaign/trace_csv.cpp
   config/learning_profile_file.cpp
   config/rac_config.cpp
   config/toml_reader.cpp
@@ -14,6 +16,7 @@ add_library(rac_cell STATIC
   controller/cell_controller.cpp
   controller/sampler_sensor_port.cpp
   controller/sampler_thread.cpp
+  controller/supervisor_contact_probe.cpp
   insertion/contact_cues.cpp
   insertion/exploration.cpp
   insertion/insertion_procedure.cpp
@@ -29,11 +32,17 @@ if(TARGET rac_nnc)
   target_link_libraries(rac_cell PUBLIC rac_nnc)
 endif()
 target_compile_definitions(rac_cell PRIVATE RAC_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+# Every report names the software that wrote it (cmake/RacVersion.cmake).
+set_property(SOURCE campaign/campaign_report.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+             RAC_VERSION="${PROJECT_VERSION}" RAC_GIT_REVISION="${RAC_GIT_REVISION}")
+# Only the build tree's executables may fall back to the source tree's config (cli/install_paths.hpp).
+set_property(SOURCE config/rac_config.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+             RAC_BUILD_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 add_subdirectory(sampler)  # the 8 kHz JR3 sampler loop
 add_subdirectory(alter)    # the 28 ms ALTER scheduler
 
-add_executable(rac app/rac_main.cpp app/campaign_command.cpp app/compare_command.cpp app/console_commands.cpp app/run_command.cpp)
-target_link_libraries(rac PRIVATE rac_cell CLI11::CLI11 rac_warnings)
+add_executable(rac app/rac_main.cpp app/campaign_command.cpp app/compare_command.cpp app/console_commands.cpp app/plot_command.cpp app/run_command.cpp app/service_notifier.cpp)
+target_link_libraries(rac PRIVATE rac_cell CLI11::CLI11 PkgConfig::LIBSYSTEMD rac_warnings)
 
 add_executable(rac-latency tools/rac_latency.cpp)
 target_link_libraries(rac-latency PRIVATE rac_cell CLI11::CLI11 rac_warnings)

@@ -11,5 +11,6 @@ add_library(rac_rt_core STATIC
   shared_memory.cpp
   sim_clock.cpp
 )
-target_include_directories(rac_rt_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(rac_rt_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/rac>)
 target_link_libraries(rac_rt_core PUBLIC rac_moodycamel Threads::Threads rt PRIVATE rac_warnings)

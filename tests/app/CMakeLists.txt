@@ -12,3 +12,15 @@ rac_add_gtest(rac_test_app_compare
   LIBS nlohmann_json::nlohmann_json
   LABELS "integration" TIMEOUT 120)
 add_dependencies(rac_test_app_compare rac)
+
+# Every tool's --version, --help, exit codes and unknown subcommands (cli/cli.hpp).
+rac_add_gtest(rac_test_app_cli
+  SOURCES test_cli_e2e.cpp
+  LABELS "integration" TIMEOUT 120)
+add_dependencies(rac_test_app_cli rac rac-console rac-latency rac-nnc cellsim jr3sim valsim)
+
+# The daemon under systemd's notify protocol (READY, WATCHDOG, STOPPING) and a safe restart.
+rac_add_gtest(rac_test_app_service
+  SOURCES test_service_e2e.cpp
+  LABELS "integration" TIMEOUT 400)
+add_dependencies(rac_test_app_service rac cellsim)

@@ -1,6 +1,7 @@
 rac_add_gtest(rac_test_cell_units
   SOURCES test_safety.cpp test_inject_spec.cpp test_campaign_plan.cpp test_campaign_report.cpp
           test_rac_config.cpp test_learning_guards.cpp test_oscillation_detector.cpp
+          test_trace_csv.cpp
   LIBS rac_cell LABELS "unit;concurrency")
 # The whole pipeline (rac + cellsim as processes) on the lock-step clock.
 rac_add_gtest(rac_test_cell_pipeline

@@ -33,8 +33,14 @@ TEST(CampaignReport, JsonHasTheDocumentedShapeWithIntegerCounts) {
   for (const char* k : {"cycles", "late", "repeated", "aborts", "near_misses"}) {
     EXPECT_TRUE(j["alter"][k].is_number_integer()) << k;
   }
-  EXPECT_TRUE(j["alter"]["turnaround_us"].contains("p999"));
-  EXPECT_TRUE(j["sampler"]["wakeup_latency_us"].contains("max"));
+  // The lock-step clock gives no turnaround or wake-up latency: null, not 0 (schema).
+  EXPECT_TRUE(j["alter"]["turnaround_us"].is_null());
+  EXPECT_TRUE(j["sampler"]["wakeup_latency_us"].is_null());
+  r.clock = "real";
+  const auto real = nlohmann::json::parse(to_json(r));
+  EXPECT_TRUE(real["alter"]["turnaround_us"].contains("p999"));
+  EXPECT_TRUE(real["sampler"]["wakeup_latency_us"].contains("max"));
+  r.clock = "sim";
   EXPECT_TRUE(j["rt"].contains("preempt_rt"));
   std::ostringstream table;
   print_table(table, r);

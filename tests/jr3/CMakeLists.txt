@@ -27,3 +27,8 @@ rac_add_gtest(rac_test_jr3_sampler
 rac_add_gtest(rac_test_jr3_capture
   SOURCES test_capture.cpp test_sampler_loop.cpp ${rac_jr3_sampler_sources}
   LIBS rac_io_jr3 LABELS "unit;concurrency")
+
+# A real card is identified (PCI ids, channels, units word) before anything is written to it.
+rac_add_gtest(rac_test_jr3_pci_card
+  SOURCES test_pci_card.cpp
+  LIBS rac_io_jr3 LABELS unit)

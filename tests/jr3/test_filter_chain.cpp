@@ -113,9 +113,10 @@ TEST(FilterChainOffline, BadInputFileIsRejectedWithItsLineNamed) {
   } catch (const rac::jr3::CsvError& e) {
     EXPECT_NE(std::string(e.what()).find(":3: field 'fz'"), std::string::npos) << e.what();
   }
+  // Bad input is a usage error (cli/cli.hpp: 0 ok, 1 failure, 2 usage).
   EXPECT_EQ(rac::test::run_program("jr3sim", {"--replay", in_path, "--filter", "3", "--out",
                                               (dir / "out.csv").string()}),
-            1);
+            2);
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/cli.hpp"
 #include "io/console/client_connection.hpp"
 #include "io/console/console_error.hpp"
 #include "io/console/line_protocol.hpp"
@@ -76,6 +77,8 @@ std::string join_command(const std::vector<std::string>& words) {
 int main(int argc, char** argv) {
   Options options;
   CLI::App app{"rac-console: operator console of the Robotic Assembly Controller"};
+  rac::cli::prepare(app, "rac-console");
+  app.footer("Exit codes: 0 ok, 1 a command was refused (ERR), 2 usage error or no connection, 3 connection lost.");
   app.add_option("--socket", options.socket, "console socket path")->capture_default_str();
   app.add_option("--tcp", options.tcp_port,
                  "connect to 127.0.0.1:PORT (token in $RAC_CONSOLE_TOKEN)")
@@ -83,7 +86,7 @@ int main(int argc, char** argv) {
   app.add_option("--wait-event", options.wait_topic,
                  "pipe mode: after the last command, wait for an EVENT with this topic");
   app.add_option("command", options.command, "one command to run (pipe mode)");
-  CLI11_PARSE(app, argc, argv);
+  RAC_CLI_PARSE(app, argc, argv);
 
   try {
     ClientConnection connection = connect(options);

@@ -15,6 +15,7 @@
 #include <iostream>
 #include <optional>
 
+#include "cli/cli.hpp"
 #include "io/val/sim/val_simulator.hpp"
 #include "io/val/val_error.hpp"
 #include "rt/core/realtime_thread.hpp"
@@ -58,6 +59,7 @@ const char* describe(rac::val::CycleResult r) {
 int main(int argc, char** argv) {
   CLI::App app{
       "valsim - the simulated VAL II controller (robot side of the ALTER and supervisor lines)"};
+  rac::cli::prepare(app, "valsim");
   std::string alter_path, supervisor_path, history_path;
   double period_ms = 28.0;
   int baud = rac::val::kDefaultAlterBaud;
@@ -86,7 +88,7 @@ int main(int argc, char** argv) {
   app.add_option("--cpu", cpu, "pin the simulator to this CPU");
   app.add_option("--priority", priority, "SCHED_FIFO priority (0: normal)")
       ->check(CLI::Range(0, 99));
-  CLI11_PARSE(app, argc, argv);
+  RAC_CLI_PARSE(app, argc, argv);
 
   try {
     rac::val::ValSimConfig config;

@@ -19,10 +19,12 @@ void CampaignCommand::add_to(CLI::App& app) {
   sub_->add_option("--clock", clock_, "sim (lock-step, fast) or real (28 ms ALTER, 8 kHz)")
       ->check(CLI::IsMember({"sim", "real"}));
   sub_->add_option("--profile", profile_, "learning profile (config/profiles/NAME.toml)");
-  sub_->add_option("--config-dir", config_dir_, "configuration directory (default ./config, then the source tree's)");
+  sub_->add_option("--config-dir", config_dir_, "configuration directory (default ./config, then the installed etc/rac)");
   sub_->add_option("--out", out_dir_, "output directory (traces, report, EKB, logs)");
   sub_->add_option("--insertions", insertions_, "run only the first N insertions")->check(CLI::PositiveNumber);
   sub_->add_option("--inject", injections_, "fault to inject, KIND@WHERE[:ARG] (repeatable)");
+  sub_->add_option("--units", units_, "table and plots: lb (lb, lb in) or si (N, N m)")
+      ->check(CLI::IsMember({"lb", "si"}));
 }
 
 int CampaignCommand::run() {
@@ -44,7 +46,7 @@ int CampaignCommand::run() {
     o.out_dir = out_dir_.empty() ? std::filesystem::path("rac-out") / o.campaign_file.stem() : std::filesystem::path(out_dir_);
     for (const auto& spec : injections_) (void)parse_inject_spec(spec);  // reject bad specs before starting
     const CampaignReport report = run_campaign(o);
-    print_table(std::cout, report);
+    print_table(std::cout, report, parse_units(units_));
     std::cout << "ALTER: " << report.alter.cycles << " cycles, " << report.alter.late << " late, "
               << report.alter.repeated << " repeated, " << report.alter.aborts << " aborts, "
               << report.alter.near_misses << " near-misses; host budget "
@@ -56,7 +58,7 @@ int CampaignCommand::run() {
       std::cout << "report: " << report_ << "\n";
     }
     if (!plots_.empty()) {
-      const auto pngs = write_plots(plots_, report);
+      const auto pngs = write_plots(plots_, report, parse_units(units_));
       std::cout << "plots: " << plots_ << " (" << pngs.size() << " PNG files)\n";
     }
     return 0;

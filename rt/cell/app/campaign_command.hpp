@@ -26,6 +26,7 @@ class CampaignCommand {
   std::string out_dir_;
   int insertions_ = 0;
   std::vector<std::string> injections_;
+  std::string units_ = "lb";
 };
 
 }  // namespace rac::cell

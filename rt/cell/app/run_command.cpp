@@ -1,7 +1,9 @@
 #include "rt/cell/app/run_command.hpp"
 
 #include <signal.h>
+#include <unistd.h>
 
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -11,6 +13,7 @@
 #include "io/jr3/mapping.hpp"
 #include "nnc/kb_file.hpp"
 #include "rt/cell/app/console_commands.hpp"
+#include "rt/cell/app/service_notifier.hpp"
 #include "rt/cell/campaign/simulated_cell.hpp"
 #include "rt/cell/config/learning_profile_file.hpp"
 #include "rt/cell/config/rac_config.hpp"
@@ -29,23 +32,46 @@ sigset_t block_stop_signals() {
 }
 
 CellLinks hardware_links(const RacConfig& c, std::optional<jr3::MappedArea>& jr3) {
-  jr3 = jr3::map_pci_area(jr3::pci_resource_path(c.sensor.pci_device));
+  jr3 = jr3::open_pci_sensor(c.sensor.pci_device, 0, "sensor.pci_device");
   return CellLinks{&rt::real_clock(), jr3->area,
                    val::SerialLine::open({c.alter.device, c.alter.baud}),
                    val::SerialLine::open({c.supervisor.device, c.supervisor.baud}), false};
 }
+
+// Written at start, removed only after a clean stop (a signal): found at start, it means the
+// last daemon died (a crash, an error exit, a kill, a power cut) and this one was restarted.
+class RunningMarker {
+ public:
+  explicit RunningMarker(std::filesystem::path file)
+      : file_(std::move(file)), unclean_(std::filesystem::exists(file_)) {
+    std::ofstream(file_) << ::getpid() << "\n";
+  }
+  void stopped_cleanly() const {
+    std::error_code ec;
+    std::filesystem::remove(file_, ec);
+  }
+  RunningMarker(const RunningMarker&) = delete;
+  RunningMarker& operator=(const RunningMarker&) = delete;
+  [[nodiscard]] bool last_stop_was_unclean() const noexcept { return unclean_; }
+
+ private:
+  std::filesystem::path file_;
+  bool unclean_;
+};
 
 }  // namespace
 
 void RunCommand::add_to(CLI::App& app) {
   sub_ = app.add_subcommand("run", "the controller daemon with its operator console");
   sub_->add_option("--config-dir", config_dir_,
-                   "configuration directory (default ./config, then the source tree's)");
+                   "configuration directory (default ./config, then the installed etc/rac)");
   sub_->add_option("--clock", clock_, "simulated cell only: real (default) or sim")
       ->check(CLI::IsMember({"sim", "real"}));
   sub_->add_option("--socket", socket_, "console socket path (default from rac.toml)");
   sub_->add_option("--profile", profile_, "learning profile (default: nnc.profile in rac.toml)");
-  sub_->add_option("--out", out_dir_, "output directory (EKB, logs, console campaigns' reports)");
+  sub_->add_option("--out", out_dir_,
+                   "output directory (EKB, logs, console campaigns' reports; default: "
+                   "telemetry.dir of rac.toml, then /daemon)");
 }
 
 int RunCommand::run() {
@@ -59,6 +85,7 @@ int RunCommand::run() {
         nnc::load_knowledge_base(config_dir / config.nnc.kb, profile.learning.kb_capacity);
     std::unique_ptr<SimulatedCell> sim;
     std::optional<jr3::MappedArea> jr3;
+    if (out_dir_.empty()) out_dir_ = (std::filesystem::path(config.telemetry.dir) / "daemon").string();
     std::filesystem::create_directories(out_dir_);
     if (config.sensor.source == "sim") {
       sim = std::make_unique<SimulatedCell>(
@@ -68,7 +95,17 @@ int RunCommand::run() {
     }
     CellController cell(config, profile, kb, sim ? sim->take_links() : hardware_links(config, jr3),
                         out_dir_);
+    ServiceNotifier systemd;
+    cell.set_heartbeat([&systemd] { systemd.keep_alive(); });
+    const RunningMarker running(std::filesystem::path(out_dir_) / "rac.running");
     cell.start();
+    if (running.last_stop_was_unclean()) {
+      // A restarted daemon never moves by itself: it holds until the operator's reset.
+      cell.safety().trip(SafetyCause::kOperatorStop, rt::real_clock().now());
+      std::cerr << "rac: the last daemon did not stop cleanly (" << out_dir_
+                << "/rac.running was left): holding in the safe state until the operator's reset"
+                << std::endl;
+    }
     if (sim) (void)cell.supervisor("CALIBRATE");
 
     console::ServerConfig server_config;
@@ -99,13 +136,17 @@ int RunCommand::run() {
     server->start();
     std::cout << "rac: console on " << server->socket_path().string() << "; " << cell.status_line()
               << std::endl;
+    systemd.ready("console on " + server->socket_path().string() +
+                  (running.last_stop_was_unclean() ? "; restarted: safe state until reset" : ""));
     int sig = 0;
     sigwait(&stop_signals, &sig);
     std::cout << "rac: signal " << sig << ", stopping" << std::endl;
+    systemd.stopping();
     cell.set_event_sink({});
     jobs.request_stop();
     server->stop();
     cell.stop();
+    running.stopped_cleanly();
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "rac: " << e.what() << "\n";

@@ -21,7 +21,7 @@ class RunCommand {
   std::string clock_ = "real";
   std::string socket_;
   std::string profile_;
-  std::string out_dir_ = "rac-out/daemon";
+  std::string out_dir_;  // "": [telemetry] dir of rac.toml, then /daemon
 };
 
 }  // namespace rac::cell

@@ -1,6 +1,7 @@
 #include "rt/cell/campaign/campaign_report.hpp"
 
 #include <fcntl.h>
+#include <sys/utsname.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -12,12 +13,45 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "rt/cell/campaign/trace_csv.hpp"
+
 namespace rac::cell {
 namespace {
 
 nlohmann::json latency_json(const rt::LatencySummary& s) {
   return {{"count", s.count}, {"min", s.min_us},   {"mean", s.mean_us}, {"p50", s.p50_us},
           {"p99", s.p99_us},  {"p999", s.p999_us}, {"max", s.max_us}};
+}
+
+// A latency a clock cannot give (a lock-step simulated clock has no wake-up jitter or
+// turnaround to measure) is null, not 0.
+nlohmann::json measured_latency_json(const rt::LatencySummary& s, const std::string& clock) {
+  if (clock == "sim") return nullptr;
+  return latency_json(s);
+}
+
+nlohmann::json software_json() {
+  return {{"name", "rac"}, {"version", RAC_VERSION}, {"git_revision", RAC_GIT_REVISION}};
+}
+
+bool kernel_is_preempt_rt(const struct utsname& u) {
+  std::ifstream realtime("/sys/kernel/realtime");
+  int flag = 0;
+  if (realtime >> flag && flag == 1) return true;
+  return std::strstr(u.version, "PREEMPT_RT") != nullptr;
+}
+
+nlohmann::json host_json() {
+  struct utsname u {};
+  if (::uname(&u) != 0) return {{"kernel", nullptr}, {"preempt_rt", nullptr}, {"cpus", nullptr}};
+  return {{"kernel", std::string(u.sysname) + " " + u.release + " " + u.version},
+          {"machine", u.machine},
+          {"preempt_rt", kernel_is_preempt_rt(u)},
+          {"cpus", ::sysconf(_SC_NPROCESSORS_ONLN)}};
+}
+
+nlohmann::json json_or_null(const std::string& text) {
+  return text.empty() ? nlohmann::json(nullptr) : nlohmann::json::parse(text);
 }
 
 nlohmann::json insertion_json(const InsertionReport& r) {
@@ -128,13 +162,14 @@ std::string failures_text(const std::map<std::string, int>& failures) {
   return out.empty() ? "-" : out;
 }
 
-void print_group_row(std::ostream& out, const GroupSummary& g) {
+void print_group_row(std::ostream& out, const GroupSummary& g, DisplayUnits units) {
   char line[512];
-  std::snprintf(
-      line, sizeof line, "%-34s %3d-%-3d %4d %4d %5.1f%% %6.1f %6.1f %6.1f %6.2f %6.2f  %s\n",
-      g.name.c_str(), g.first_index, g.last_index, g.insertions, g.successes,
-      100.0 * g.success_rate, g.mean_alignment_motions, g.mean_exploration_motions,
-      g.mean_total_motions, g.mean_force_lb, g.max_force_lb, failures_text(g.failures).c_str());
+  std::snprintf(line, sizeof line,
+                "%-34s %3d-%-3d %4d %4d %5.1f%% %6.1f %6.1f %6.1f %6.2f %6.2f  %s\n",
+                g.name.c_str(), g.first_index, g.last_index, g.insertions, g.successes,
+                100.0 * g.success_rate, g.mean_alignment_motions, g.mean_exploration_motions,
+                g.mean_total_motions, force_in(units, g.mean_force_lb),
+                force_in(units, g.max_force_lb), failures_text(g.failures).c_str());
   out << line;
 }
 
@@ -183,21 +218,29 @@ CampaignSummary summarise(const CampaignReport& r) {
   return s;
 }
 
-void print_summary(std::ostream& out, const CampaignSummary& s) {
+void print_summary(std::ostream& out, const CampaignSummary& s, DisplayUnits units) {
   char line[512];
   std::snprintf(line, sizeof line, "%-34s %7s %4s %4s %6s %6s %6s %6s %6s %6s  %s\n",
                 s.grouped_by == "envelope" ? "envelope" : "group (offset, learning)", "#", "n",
                 "ok", "rate", "align", "expl", "total", "Fmean", "Fmax", "failures");
   out << line;
-  for (const auto& g : s.groups) print_group_row(out, g);
-  if (s.groups.size() > 1) print_group_row(out, s.overall);
+  for (const auto& g : s.groups) print_group_row(out, g, units);
+  if (s.groups.size() > 1) print_group_row(out, s.overall, units);
 }
 
 std::string to_json(const CampaignReport& r) {
   nlohmann::json j;
+  j["schema_version"] = kReportSchemaVersion;
+  j["software"] = software_json();
   j["campaign"] = r.campaign;
   j["clock"] = r.clock;
   j["profile"] = r.profile;
+  j["seed"] = r.identity.seed ? nlohmann::json(*r.identity.seed) : nlohmann::json(nullptr);
+  j["started_utc"] = r.identity.started_utc.empty() ? nlohmann::json(nullptr)
+                                                    : nlohmann::json(r.identity.started_utc);
+  j["host"] = host_json();
+  j["config"] = json_or_null(r.identity.config_json);
+  j["profile_settings"] = json_or_null(r.identity.profile_json);
   j["insertions"] = nlohmann::json::array();
   for (const auto& ins : r.insertions) j["insertions"].push_back(insertion_json(ins));
   j["alter"] = {{"cycles", r.alter.cycles},
@@ -206,11 +249,11 @@ std::string to_json(const CampaignReport& r) {
                 {"aborts", r.alter.aborts},
                 {"near_misses", r.alter.near_misses},
                 {"host_budget_us", r.alter.host_budget_us},
-                {"turnaround_us", latency_json(r.alter.turnaround)}};
+                {"turnaround_us", measured_latency_json(r.alter.turnaround, r.clock)}};
   j["sampler"] = {{"rate_hz", r.sampler.rate_hz},
                   {"samples", r.sampler.samples},
                   {"overruns", r.sampler.overruns},
-                  {"wakeup_latency_us", latency_json(r.sampler.wakeup)}};
+                  {"wakeup_latency_us", measured_latency_json(r.sampler.wakeup, r.clock)}};
   j["nnc"] = {{"predict_us", latency_json(r.predict)}, {"retrain_us", latency_json(r.retrain)}};
   j["rt"] = {{"sched_fifo", r.rt.sched_fifo},
              {"mlockall", r.rt.mlockall},
@@ -221,10 +264,11 @@ std::string to_json(const CampaignReport& r) {
   return j.dump(2) + "\n";
 }
 
-void print_table(std::ostream& out, const CampaignReport& r) {
+void print_table(std::ostream& out, const CampaignReport& r, DisplayUnits units) {
   char line[512];
-  std::snprintf(line, sizeof line, "campaign %s  profile %s  clock %s\n", r.campaign.c_str(),
-                r.profile.c_str(), r.clock.c_str());
+  std::snprintf(line, sizeof line, "campaign %s  profile %s  clock %s%s\n", r.campaign.c_str(),
+                r.profile.c_str(), r.clock.c_str(),
+                units == DisplayUnits::kSi ? "  forces in N" : "");
   out << line;
   std::snprintf(line, sizeof line, "%3s  %-24s %-8s %4s %5s %5s %5s %8s %7s %-12s %s\n", "#",
                 "offset (dx,dy mm; dRz deg)", "learning", "new", "align", "expl", "total",
@@ -236,13 +280,13 @@ void print_table(std::ostream& out, const CampaignReport& r) {
                   i.offset[2]);
     std::snprintf(line, sizeof line, "%3d  %-24s %-8s %4d %5d %5d %5d %8.4f %7.2f %-12s %s\n",
                   i.index, offset, i.learning.c_str(), i.new_patterns, i.alignment_motions,
-                  i.exploration_motions, i.total_motions, i.processing_time_s, i.max_force_lb,
-                  i.result.c_str(), i.comment.c_str());
+                  i.exploration_motions, i.total_motions, i.processing_time_s,
+                  force_in(units, i.max_force_lb), i.result.c_str(), i.comment.c_str());
     out << line;
   }
   if (r.insertions.empty()) return;
   out << "\n";
-  print_summary(out, summarise(r));
+  print_summary(out, summarise(r), units);
 }
 
 void write_file_atomically(const std::filesystem::path& file, const std::string& text) {
@@ -278,26 +322,8 @@ void write_file_atomically(const std::filesystem::path& file, const std::string&
 
 void write_traces(const std::filesystem::path& dir, const CampaignReport& r) {
   std::filesystem::create_directories(dir);
-  for (const auto& ins : r.insertions) {
-    std::string csv =
-        "step,time_s,motion,fx0,fy0,fz0,mx0,my0,mz0,fx1,fy1,fz1,mx1,my1,mz1,f_before,f_after,"
-        "decision,reason,x,y,z,rx,ry,rz,contact\n";
-    for (const auto& s : ins.steps) {
-      char buf[768];
-      std::snprintf(buf, sizeof buf,
-                    "%d,%.4f,%s,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,"
-                    "%.4f,%s,%s,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%s\n",
-                    s.step, s.time_s, s.motion.c_str(), s.before[0], s.before[1], s.before[2],
-                    s.before[3], s.before[4], s.before[5], s.after[0], s.after[1], s.after[2],
-                    s.after[3], s.after[4], s.after[5], s.f_before, s.f_after, s.decision.c_str(),
-                    s.reason.c_str(), s.pose[0], s.pose[1], s.pose[2], s.pose[3], s.pose[4],
-                    s.pose[5], s.contact_state.c_str());
-      csv += buf;
-    }
-    char name[64];
-    std::snprintf(name, sizeof name, "insertion-%03d.csv", ins.index);
-    write_file_atomically(dir / name, csv);
-  }
+  for (const auto& ins : r.insertions)
+    write_file_atomically(trace_file(dir, ins.index), trace_csv(ins));
 }
 
 namespace {
@@ -385,6 +411,8 @@ class ReportReader {
     if (!list.is_array()) fail("insertions", "must be an array");
     if (list.empty()) fail("insertions", "is empty: nothing to compare");
     for (std::size_t k = 0; k < list.size(); ++k) r.insertions.push_back(insertion(list[k], k));
+    if (j.contains("config") && j["config"].is_object())
+      r.identity.config_json = j["config"].dump();
     return r;
   }
 

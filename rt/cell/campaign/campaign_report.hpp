@@ -1,6 +1,7 @@
 #pragma once
 // What a campaign reports: the per-insertion table the original cell printed, and a JSON
-// document (schema in the controller issue; every count present as an integer even when 0).
+// document (its JSON Schema: docs/report.schema.json, version kReportSchemaVersion; every
+// count present as an integer even when 0; null for a figure the clock cannot give).
 #include <array>
 #include <cstdint>
 #include <filesystem>
@@ -11,9 +12,14 @@
 #include <string>
 #include <vector>
 
+#include "rt/cell/campaign/display_units.hpp"
+#include "rt/cell/campaign/run_identity.hpp"
 #include "rt/core/latency_histogram.hpp"
 
 namespace rac::cell {
+
+/// report.json's "schema_version" (docs/report.schema.json); raised on an incompatible change.
+inline constexpr int kReportSchemaVersion = 1;
 
 /// One step of an insertion, for the per-insertion trace CSV and plots.
 struct StepTrace {
@@ -80,6 +86,7 @@ struct CampaignReport {
   rt::LatencySummary predict, retrain;
   RtFigures rt;
   std::vector<std::string> faults;  // safety events, in order
+  RunIdentity identity;             // seed, start, configuration, profile (when known)
 };
 
 /// What a set of insertions achieved: a random campaign's envelope, or a group of consecutive
@@ -113,9 +120,12 @@ struct CampaignSummary {
 std::string to_json(const CampaignReport& report);
 /// The original's table: insertion, offset, learning, new patterns, alignment motions, total
 /// motions, NNC processing time, result, comment; then the summary per envelope or group.
-void print_table(std::ostream& out, const CampaignReport& report);
+/// Forces in lb, or N with DisplayUnits::kSi (the first line then says so).
+void print_table(std::ostream& out, const CampaignReport& report,
+                 DisplayUnits units = DisplayUnits::kImperial);
 /// The summary table alone (success rate, failure causes, mean motions, forces).
-void print_summary(std::ostream& out, const CampaignSummary& summary);
+void print_summary(std::ostream& out, const CampaignSummary& summary,
+                   DisplayUnits units = DisplayUnits::kImperial);
 
 /// A report file that cannot be read back: the message names the file, the key and the
 /// problem ("a.json: insertions[3].result: missing").

@@ -96,6 +96,8 @@ CampaignReport run_campaign(const CampaignOptions& o) {
   const nnc::KnowledgeBase kb =
       nnc::load_knowledge_base(o.config_dir / plan.kb, profile.learning.kb_capacity);
   std::filesystem::create_directories(o.out_dir);
+  const RunIdentity identity =
+      identify_run(config, profile_path(o.config_dir, plan.profile), plan.seed);
 
   SimulatedCell sim(
       {o.config_dir, plan.insertions.front().parts, plan.seed, o.clock, o.out_dir / "cellsim.log"},
@@ -114,6 +116,7 @@ CampaignReport run_campaign(const CampaignOptions& o) {
     if (!calibrate.ok) throw CampaignError("cellsim refused CALIBRATE: " + calibrate.error);
     report = run_plan(cell, plan, o.quiet);
   }
+  report.identity = identity;
   cell.stop();
   sim.stop();
   write_file_atomically(o.out_dir / "report.json", to_json(report));

@@ -1,5 +1,7 @@
 #include "rt/cell/config/rac_config.hpp"
 
+#include "cli/install_paths.hpp"
+
 namespace rac::cell {
 namespace {
 
@@ -36,7 +38,8 @@ void read_sensor(TomlReader r, SensorConfig& c) {
   // BRIEF: 300 ms transient + 28 ALTER + 32 filter + 2 sensor. Only the adaptive mode,
   // which proves the reading steady, may wait less.
   if (!c.adaptive_settle && c.settle_s < 0.362) {
-    r.fail("settle_s", "must be at least 0.362 s (the settling budget) unless adaptive_settle = true");
+    r.fail("settle_s",
+           "must be at least 0.362 s (the settling budget) unless adaptive_settle = true");
   }
 }
 
@@ -112,9 +115,14 @@ std::filesystem::path find_config_dir(const std::string& explicit_dir) {
     return explicit_dir;
   }
   if (std::filesystem::exists("config/rac.toml")) return "config";
+  if (auto installed = cli::installed_config_dir("rac.toml")) return *installed;
   const std::filesystem::path source = RAC_SOURCE_CONFIG_DIR;
-  if (std::filesystem::exists(source / "rac.toml")) return source;
-  throw ConfigError("no configuration: ./config/rac.toml does not exist (use --config-dir)");
+  if (cli::running_from(RAC_BUILD_BIN_DIR) && std::filesystem::exists(source / "rac.toml")) {
+    return source;
+  }
+  throw ConfigError(
+      "no configuration: neither ./config/rac.toml nor the installed etc/rac/rac.toml exists "
+      "(use --config-dir)");
 }
 
 }  // namespace rac::cell

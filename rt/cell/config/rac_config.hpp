@@ -89,7 +89,9 @@ struct RacConfig {
 RacConfig load_rac_config(const std::filesystem::path& file);
 
 /// The configuration directory: `explicit_dir` if given, else ./config when it holds
-/// rac.toml, else the source tree's config/. @throw ConfigError when none exists.
+/// rac.toml, else the installed one next to the executable (PREFIX/etc/rac, /etc/rac for
+/// /usr; cli/install_paths.hpp), else (build tree only) the source tree's config/.
+/// @throw ConfigError when none exists.
 std::filesystem::path find_config_dir(const std::string& explicit_dir);
 
 }  // namespace rac::cell

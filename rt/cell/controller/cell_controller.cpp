@@ -7,6 +7,7 @@
 #include <cstdio>
 
 #include "nnc/kb_file.hpp"
+#include "rt/cell/controller/supervisor_contact_probe.hpp"
 #include "rt/cell/insertion/insertion_procedure.hpp"
 #include "rt/core/realtime_thread.hpp"
 #include "rt/core/sim_clock.hpp"
@@ -224,7 +225,9 @@ void CellController::drain_loop() {
   // activation once (a new activation has a new first trip time), not every trip.
   std::array<std::optional<rt::Nanos>, kSafetyCauseCount> logged{};
   while (!drain_stop_.load(std::memory_order_acquire)) {
+    const std::uint64_t drained_before = telemetry_samples_;
     while (sampler_.telemetry().try_pop()) ++telemetry_samples_;
+    if (heartbeat_ && telemetry_samples_ != drained_before) heartbeat_();
     while (auto e = link_events_.try_pop()) {
       if (e->kind != LinkEventKind::kClamped) log_event(event_text(*e));
     }
@@ -427,6 +430,9 @@ InsertionReport CellController::insert(const InsertionPlan& plan, int index) {
     std::lock_guard lock(params_mutex_);
     insertion = pending_insertion_;
   }
+  // The traces' contact column: asked of cellsim on the lock-step clock, where it costs no time.
+  SupervisorContactProbe truth([this](const std::string& c) { return supervisor_outside_lockstep(c); });
+  const bool lockstep_sim = links_.simulated && dynamic_cast<rt::SimClock*>(&clock_) != nullptr;
   ProcedureContext ctx{insertion,
                        config_.sensor,
                        profile_,
@@ -435,7 +441,7 @@ InsertionReport CellController::insert(const InsertionPlan& plan, int index) {
                        *motion_port_,
                        safety_,
                        clock_,
-                       nullptr,
+                       lockstep_sim ? &truth : nullptr,
                        [this](int i, int s) { before_step(i, s); },
                        [this](const nnc::KnowledgeBase& kb) { return save_ekb(kb); },
                        &biased_before_,

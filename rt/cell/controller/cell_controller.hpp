@@ -125,6 +125,9 @@ class CellController {
   [[nodiscard]] std::vector<std::string> faults() const;
   /// Called (on the drain thread) for every new event line: the console's EVENT broadcast.
   void set_event_sink(std::function<void(const std::string&)> sink);
+  /// Called on the drain thread whenever the sampler loop has advanced since its last pass (the
+  /// systemd watchdog's keep-alive: it stops when the RT loop stalls). Set before start().
+  void set_heartbeat(std::function<void()> beat) { heartbeat_ = std::move(beat); }
 
   Safety& safety() noexcept { return safety_; }
   nnc::NncController& nnc() noexcept { return *nnc_; }
@@ -190,6 +193,7 @@ class CellController {
   std::vector<std::string> events_;
   std::function<void(const std::string&)> event_sink_;
   std::uint64_t telemetry_samples_ = 0;  // drain thread
+  std::function<void()> heartbeat_;      // drain thread (set before start)
 };
 
 }  // namespace rac::cell

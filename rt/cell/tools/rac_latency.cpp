@@ -17,6 +17,7 @@
 #include <thread>
 #include <vector>
 
+#include "cli/cli.hpp"
 #include "io/jr3/dsp_emulator.hpp"
 #include "rt/cell/sampler/sampler.hpp"
 #include "rt/core/clock.hpp"
@@ -82,13 +83,14 @@ std::string report_json(const Options& o, const rac::rt::PeriodicLoop& loop,
 int main(int argc, char** argv) {
   Options o;
   CLI::App app{"rac-latency - wake-up latency of RAC's periodic loop (cyclictest's method)"};
+  rac::cli::prepare(app, "rac-latency");
   app.add_option("--rate", o.rate_hz, "loop rate [Hz]")->check(CLI::Range(1.0, 100000.0));
   app.add_option("--seconds", o.seconds, "run time [s]")->check(CLI::Range(0.01, 86400.0));
   app.add_option("--cpu", o.cpu, "pin to this CPU (-1: no pinning)")->check(CLI::Range(-1, 1023));
   app.add_option("--priority", o.priority, "SCHED_FIFO priority (0: normal scheduling)")
       ->check(CLI::Range(0, 99));
   app.add_option("--json", o.json_path, "write the report as JSON to this file");
-  CLI11_PARSE(app, argc, argv);
+  RAC_CLI_PARSE(app, argc, argv);
 
   const bool mlocked = rac::rt::lock_memory().ok;
   rac::rt::SetupReport setup;
