@@ -50,7 +50,9 @@ int CampaignCommand::run() {
     std::cout << "ALTER: " << report.alter.cycles << " cycles, " << report.alter.late << " late, "
               << report.alter.repeated << " repeated, " << report.alter.aborts << " aborts, "
               << report.alter.near_misses << " near-misses; host budget "
-              << report.alter.host_budget_us / 1000 << " ms; turnaround " << report.alter.turnaround.to_text()
+              << report.alter.host_budget_us / 1000 << " ms; turnaround "
+              << (report.clock == "sim" ? "n/a (the lock-step clock charges none)"
+                                        : report.alter.turnaround.to_text())
               << " (clock " << report.clock << ")\n";
     std::cout << "report: " << (o.out_dir / "report.json").string() << "\n";
     if (!report_.empty()) {
