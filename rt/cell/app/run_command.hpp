@@ -22,7 +22,7 @@ class RunCommand {
   std::string clock_ = "real";
   std::string socket_;
   std::string profile_;
-  std::string out_dir_ = "rac-out/daemon";
+  std::string out_dir_;  // "": [telemetry] dir of rac.toml, then /daemon
   std::string desk_;        // --desk [ADDR:]PORT ("" = [desk] listen in rac.toml)
   std::string desk_token_;  // --desk-token ("" = [desk] token)
 };

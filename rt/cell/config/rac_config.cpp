@@ -1,5 +1,7 @@
 #include "rt/cell/config/rac_config.hpp"
 
+#include "cli/install_paths.hpp"
+
 namespace rac::cell {
 namespace {
 
@@ -142,9 +144,14 @@ std::filesystem::path find_config_dir(const std::string& explicit_dir) {
     return explicit_dir;
   }
   if (std::filesystem::exists("config/rac.toml")) return "config";
+  if (auto installed = cli::installed_config_dir("rac.toml")) return *installed;
   const std::filesystem::path source = RAC_SOURCE_CONFIG_DIR;
-  if (std::filesystem::exists(source / "rac.toml")) return source;
-  throw ConfigError("no configuration: ./config/rac.toml does not exist (use --config-dir)");
+  if (cli::running_from(RAC_BUILD_BIN_DIR) && std::filesystem::exists(source / "rac.toml")) {
+    return source;
+  }
+  throw ConfigError(
+      "no configuration: neither ./config/rac.toml nor the installed etc/rac/rac.toml exists "
+      "(use --config-dir)");
 }
 
 }  // namespace rac::cell

@@ -9,6 +9,7 @@
 #include <cstdio>
 
 #include "nnc/kb_file.hpp"
+#include "rt/cell/controller/supervisor_contact_probe.hpp"
 #include "rt/cell/insertion/insertion_procedure.hpp"
 #include "rt/core/realtime_thread.hpp"
 #include "rt/core/sim_clock.hpp"
@@ -258,10 +259,12 @@ std::vector<std::string> CellController::faults() const {
 
 void CellController::drain_loop() {
   while (!drain_stop_.load(std::memory_order_acquire)) {
+    const std::uint64_t drained_before = telemetry_samples_;
     while (const auto sample = sampler_.telemetry().try_pop()) {
       ++telemetry_samples_;
       if (auto* o = observer_.load(std::memory_order_acquire)) o->on_sample(*sample);
     }
+    if (heartbeat_ && telemetry_samples_ != drained_before) heartbeat_();
     while (auto e = link_events_.try_pop()) {
       if (e->kind != LinkEventKind::kClamped) log_event(event_text(*e));
     }
@@ -529,6 +532,9 @@ InsertionReport CellController::insert(const InsertionPlan& plan, int index) {
     std::lock_guard lock(params_mutex_);
     insertion = pending_insertion_;
   }
+  // The traces' contact column: asked of cellsim on the lock-step clock, where it costs no time.
+  SupervisorContactProbe truth([this](const std::string& c) { return supervisor_outside_lockstep(c); });
+  const bool lockstep_sim = links_.simulated && dynamic_cast<rt::SimClock*>(&clock_) != nullptr;
   ProcedureContext ctx{insertion,
                        config_.sensor,
                        profile_,
@@ -537,7 +543,7 @@ InsertionReport CellController::insert(const InsertionPlan& plan, int index) {
                        *motion_port_,
                        safety_,
                        clock_,
-                       nullptr,
+                       lockstep_sim ? &truth : nullptr,
                        [this](int i, int s) { before_step(i, s); },
                        [this](const nnc::KnowledgeBase& kb) { return save_ekb(kb); },
                        &biased_before_,

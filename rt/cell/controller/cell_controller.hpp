@@ -148,6 +148,9 @@ class CellController {
   void set_event_sink(std::function<void(const std::string&)> sink);
   /// The live view's tap (nullptr: none). Not owned; it must outlive its registration.
   void set_observer(CellObserver* observer) noexcept { observer_.store(observer); }
+  /// Called on the drain thread whenever the sampler loop has advanced since its last pass (the
+  /// systemd watchdog's keep-alive: it stops when the RT loop stalls). Set before start().
+  void set_heartbeat(std::function<void()> beat) { heartbeat_ = std::move(beat); }
 
   Safety& safety() noexcept { return safety_; }
   nnc::NncController& nnc() noexcept { return *nnc_; }
@@ -228,6 +231,7 @@ class CellController {
   std::string last_sensor_fault_;                      // the last one's command
   std::uint64_t telemetry_samples_ = 0;                // drain thread
   std::atomic<CellObserver*> observer_{nullptr};
+  std::function<void()> heartbeat_;                    // drain thread (set before start)
 };
 
 }  // namespace rac::cell

@@ -52,6 +52,10 @@ std::string cause_in_words(const SafetyEvent& e) {
       return "emergency stop: zero increments, NNC paused";
     case SafetyCause::kKnowledgeBaseError:
       return "knowledge base error: it could not be saved";
+    case SafetyCause::kMotionEnvelope:
+      return "motion envelope: the next increment would leave the workspace box, not sent";
+    case SafetyCause::kValEStop:
+      return "VAL emergency stop: the controller stopped the arm, the operator must reset";
     case SafetyCause::kCount:
       break;
   }
