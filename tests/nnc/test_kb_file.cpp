@@ -167,7 +167,7 @@ const Corruption kCorruptions[] = {
      [](const std::string& t) { return replace(t, "scaling,", "format,rac-kb,1\nscaling,"); }, true,
      3, "second 'format'"},
     {"zero full scale", [](const std::string& t) { return replace(t, "fy=15", "fy=0"); }, true, 3,
-     "full scale of fy"},
+     "fy full scale 0 is outside what a JR3 measures"},
     {"scaling key", [](const std::string& t) { return replace(t, "fy=15", "fq=15"); }, true, 3,
      "expected fy=VALUE"},
     {"nan param", [](const std::string& t) { return replace(t, "rho_a=0.2", "rho_a=nan"); }, true,
@@ -211,12 +211,12 @@ const Corruption kCorruptions[] = {
      true, 19, "cannot follow learnt pairs"},
     {"unknown record",
      [](const std::string& t) { return replace(t, "columns,", "colour,red\ncolumns,"); }, true, 5,
-     "unknown record 'colour'"},
+     "unknown record (expected format,"},  // the foreign record itself is not echoed
     {"binary garbage",
      [](const std::string& t) {
        return replace(t, "columns,", std::string("\x01\xff\0", 3) + "\ncolumns,");
      },
-     true, 5, "unknown record '\\x01\\xff\\x00'"},
+     true, 5, "unknown record (expected format,"},
 };
 
 void PrintTo(const Corruption& c, std::ostream* os) { *os << c.name; }
