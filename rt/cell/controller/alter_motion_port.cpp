@@ -19,6 +19,10 @@ Pose as_clamped(const Pose& increment, double max_linear, double max_angular) no
 }
 // Requests VAL may make after a command is posted before it is taken as lost (10 periods).
 constexpr std::uint64_t kConfirmRequests = 10;
+// How long the worker waits for the sampler thread to trip the cause of a link that left the
+// active state (it does so on its next cycle: 1 ms on the lock-step clock, 0.125 ms on the
+// real one) before it calls the link lost itself.
+constexpr rt::Nanos kLinkCauseWait = 20 * rt::kNanosPerMilli;
 }  // namespace
 
 Pose to_pose(const val::Pose& p) {
@@ -83,7 +87,7 @@ std::optional<Pose> AlterMotionPort::move(const Pose& increment) {
     if (clock_.now() >= give_up) {
       const LinkStatus& st = status_.read();
       // The link's own fault (silence, VAL's abort, a broken line) names the cause itself.
-      if (st.state != LinkState::kActive) return std::nullopt;
+      if (st.state != LinkState::kActive) return await_link_cause(seq);
       const bool link_went_on = st.requests >= requests_before + kConfirmRequests;
       if (link_went_on || clock_.now() >= backstop) break;
     }
@@ -97,6 +101,20 @@ std::optional<Pose> AlterMotionPort::move(const Pose& increment) {
     if (!clock_.sleep_until(clock_.now() + kPoll)) return std::nullopt;
   }
   safety_.trip(SafetyCause::kLinkLost, clock_.now(), static_cast<double>(seq));
+  return std::nullopt;
+}
+
+std::nullopt_t AlterMotionPort::await_link_cause(std::uint64_t seq) {
+  // The link's own fault (silence, VAL's abort or e-stop, a broken line) names the cause; the
+  // sampler thread trips it on its next cycle. Without this wait the insertion could see the
+  // link gone before the trip and end "stopped" with no cause at all.
+  const rt::Nanos until = clock_.now() + kLinkCauseWait;
+  while (safety_.motion_allowed() && clock_.now() < until) {
+    if (!clock_.sleep_until(clock_.now() + kPoll)) break;
+  }
+  if (safety_.motion_allowed()) {
+    safety_.trip(SafetyCause::kLinkLost, clock_.now(), static_cast<double>(seq));
+  }
   return std::nullopt;
 }
 

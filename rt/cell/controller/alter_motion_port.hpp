@@ -63,6 +63,9 @@ class AlterMotionPort final : public MotionPort {
   [[nodiscard]] std::uint64_t clamped() const noexcept { return clamped_; }
 
  private:
+  /// The link left the active state during a move: waits (bounded) for its cause to be tripped,
+  /// and trips link_lost when none came. Worker thread.
+  std::nullopt_t await_link_cause(std::uint64_t seq);
   rt::SpscChannel<MotionCommand>& commands_;
   rt::SpscChannel<MotionCompletion>& completions_;
   rt::Mailbox<LinkStatus>& status_;
