@@ -156,6 +156,18 @@ class ConsoleEndToEnd : public ::testing::Test {
   }
 
   std::string status() { return reply("status"); }
+  // The status without the thread placement fields: which CPU an unpinned thread ran on last is
+  // the kernel's business from one moment to the next, not the cell's state.
+  std::string cell_status() {
+    std::string s = status();
+    for (const std::string key : {" threads=", " simulator_threads="}) {
+      const auto at = s.find(key);
+      if (at == std::string::npos) continue;
+      const auto end = s.find(' ', at + 1);
+      s.erase(at, end == std::string::npos ? std::string::npos : end - at);
+    }
+    return s;
+  }
 
   /// Polls `status` until no job runs; the last status line.
   std::string wait_idle(std::chrono::seconds timeout = 120s) {
@@ -389,7 +401,7 @@ TEST_F(ConsoleEndToEnd, InjectPlansAFaultSpecAndRefusesGarbage) {
 }
 
 TEST_F(ConsoleEndToEnd, BadLinesGetErrWithACodeAndChangeNothing) {
-  const std::string before = status();
+  const std::string before = cell_status();
   const std::string settings_before =
       console("get offset\nget learning\nget parts\nget max_steps\n").text();
 
@@ -413,7 +425,7 @@ TEST_F(ConsoleEndToEnd, BadLinesGetErrWithACodeAndChangeNothing) {
   EXPECT_TRUE(raw.read_reply().value_or("(closed)").starts_with("ERR bad-bytes "));
   EXPECT_TRUE(ask(raw, "status").starts_with("OK clock=sim"));  // the session survived
 
-  EXPECT_EQ(status(), before);
+  EXPECT_EQ(cell_status(), before);
   EXPECT_EQ(console("get offset\nget learning\nget parts\nget max_steps\n").text(),
             settings_before);
 }
