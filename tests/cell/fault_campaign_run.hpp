@@ -1,7 +1,7 @@
 #pragma once
 // Test support for the end-to-end fault tests of issue 14 (tests/cell/test_faults_*.cpp): one
 // `rac campaign` run in its own directory, its report and event log, and a config copy with
-// edits. (tests/cell/test_campaign_faults.cpp keeps its own richer helpers.)
+// edits. tests/cell/test_campaign_faults.cpp builds its richer checks on the same run.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -31,6 +31,7 @@ struct CampaignRun {
   int exit_code = -1;
   std::string output;
   json report;
+  std::string pkb_before;  // the PKB file's bytes before the run (when the caller recorded them)
 
   [[nodiscard]] const json& insertion(std::size_t i) const { return report.at("insertions").at(i); }
   [[nodiscard]] std::string result(std::size_t i) const {
@@ -42,6 +43,13 @@ struct CampaignRun {
       for (const auto& f : report.at("faults")) out.push_back(f.get<std::string>());
     }
     return out;
+  }
+  // The first event line containing `what`, or "".
+  [[nodiscard]] std::string event(const std::string& what) const {
+    for (const auto& e : events()) {
+      if (e.find(what) != std::string::npos) return e;
+    }
+    return "";
   }
   [[nodiscard]] int count_events(const std::string& what) const {
     int n = 0;

@@ -22,71 +22,27 @@
 #include <vector>
 
 #include "nnc/kb_file.hpp"
+#include "tests/cell/fault_campaign_run.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace {
 
 using nlohmann::json;
+using rac::test::faults::CampaignRun;
+using rac::test::faults::config_with;
+using rac::test::faults::kSourceConfig;
+using rac::test::faults::read_file;
 
-const std::filesystem::path kSourceConfig = rac::test::source_dir() / "config";
 constexpr double kLinearMm = 0.4;  // the rac profile's increments
 constexpr double kAngularDeg = 0.2;
 constexpr double kStartHeightMm = 8.0;  // VAL's belief after PLACE (config/cell/cell.toml)
-
-std::string read_file(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), {}};
-}
-
-// One `rac campaign` run in its own directory, with what it left behind.
-struct CampaignRun {
-  rac::test::TempDir dir;
-  int exit_code = -1;
-  std::string output;
-  json report;
-  std::string pkb_before;  // the PKB file's bytes before the run
-
-  [[nodiscard]] const json& insertion(std::size_t i) const { return report.at("insertions").at(i); }
-  [[nodiscard]] std::vector<std::string> events() const {
-    std::vector<std::string> out;
-    for (const auto& f : report.at("faults")) out.push_back(f.get<std::string>());
-    return out;
-  }
-  // The first event line containing `what`, or "".
-  [[nodiscard]] std::string event(const std::string& what) const {
-    for (const auto& e : events()) {
-      if (e.find(what) != std::string::npos) return e;
-    }
-    return "";
-  }
-  [[nodiscard]] int count_events(const std::string& what) const {
-    int n = 0;
-    for (const auto& e : events()) n += e.find(what) != std::string::npos ? 1 : 0;
-    return n;
-  }
-  [[nodiscard]] std::string all_events() const {
-    std::string out;
-    for (const auto& e : events()) out += "  " + e + "\n";
-    return out;
-  }
-};
 
 // `rac campaign <args> --profile rac` on circular-chamfered (insertions at (-0.8, -0.4, 0),
 // learning ON). `config_dir` defaults to the source tree's.
 void run_campaign(CampaignRun& run, const std::string& args,
                   const std::filesystem::path& config_dir = kSourceConfig) {
   run.pkb_before = read_file(config_dir / "kb" / "pkb_chamfered.csv");
-  const std::string cmd =
-      (rac::test::bin_dir() / "rac").string() + " campaign circular-chamfered --profile rac " +
-      args + " --out " + run.dir.path().string() + " --config-dir " + config_dir.string() + " 2>&1";
-  FILE* p = ::popen(cmd.c_str(), "r");
-  char buf[4096];
-  while (p != nullptr && std::fgets(buf, sizeof buf, p) != nullptr) run.output += buf;
-  const int status = p != nullptr ? ::pclose(p) : -1;
-  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  if (std::filesystem::exists(run.dir / "report.json")) {
-    run.report = json::parse(read_file(run.dir / "report.json"));
-  }
+  rac::test::faults::run_campaign(run, "circular-chamfered", args, config_dir);
 }
 
 // key=value pairs of the last event line that starts with `prefix` after its time stamp.
@@ -203,24 +159,6 @@ void expect_exact_increments(const CampaignRun& run, int index) {
     ++steps;
   }
   EXPECT_GT(steps, 0) << "insertion " << index << " has no confirmed step";
-}
-
-// A copy of the configuration with each `from` replaced by its `to` in rac.toml.
-std::filesystem::path config_with(const rac::test::TempDir& d,
-                                  const std::vector<std::pair<std::string, std::string>>& edits) {
-  const auto dir = d / "config";
-  std::filesystem::copy(kSourceConfig, dir, std::filesystem::copy_options::recursive);
-  std::string toml = read_file(dir / "rac.toml");
-  for (const auto& [from, to] : edits) {
-    const auto at = toml.find(from);
-    if (at == std::string::npos) {
-      ADD_FAILURE() << "rac.toml has no '" << from << "'";
-    } else {
-      toml.replace(at, from.size(), to);
-    }
-  }
-  std::ofstream(dir / "rac.toml", std::ios::trunc) << toml;
-  return dir;
 }
 
 // The link absorbed a VAL-side fault of one cycle: no safe state, no abort, the insertion it
