@@ -98,6 +98,24 @@ TEST_F(AlterLinkTest, TwoLateRepliesAbortTheLinkAndARestartLosesAndRepeatsNothin
   expect_consistent_motion_history();
 }
 
+// The first late reply is written after VAL's reply window closed but while VAL is still
+// sending its repeat: it answers the request before, so it must not pass for the repeat's
+// answer (same seq) and hide the second late reply.
+TEST_F(AlterLinkTest, ALateReplyThatLandsDuringTheRepeatDoesNotAnswerTheRepeat) {
+  launch();
+  push_commands(1, 60);
+  sched_->stall_replies(sched_->host_budget() + 15 * rt::kNanosPerMilli / 2, 10, 2);
+  supervise("EXECUTE ALTER, 30");
+  const cell::LinkStatus s = wait_for_end(40);
+  RAC_SKIP_IF_MACHINE_DELAYED(2);
+  EXPECT_EQ(s.state, LinkState::kAborted);
+  EXPECT_EQ(s.last_abort, static_cast<std::uint8_t>(val::AbortCode::kReplyTimeout));
+  EXPECT_EQ(valsim_->status_value("late"), 2);
+  EXPECT_EQ(valsim_->status_value("aborts"), 1);
+  EXPECT_GE(valsim_->status_value("stale"), 1) << "the first late reply was dropped as stale";
+  EXPECT_EQ(seen_completions_.size(), 9U);
+}
+
 TEST_F(AlterLinkTest, NearMissesAreCountedAndTwoInARowRaiseTheFault) {
   launch();
   push_commands(1, 24);

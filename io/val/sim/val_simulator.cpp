@@ -267,6 +267,7 @@ void ValSimulator::send_request(rt::Nanos t0) {
       const rt::Nanos now = clock_.now();
       std::size_t upto = sent + 1;
       while (upto < n && t0 + static_cast<rt::Nanos>(upto + 1) * bt <= now) ++upto;
+      if (upto == n) drop_replies_before_request_end();
       (void)alter_.write_all({&frame[sent], upto - sent}, kWriteTimeout);
       sent = upto;
     }
@@ -274,6 +275,27 @@ void ValSimulator::send_request(rt::Nanos t0) {
     (void)alter_.write_all({frame.data(), n}, kWriteTimeout);
   }
   request_done_ = clock_.now();
+}
+
+// Bytes already waiting before the request's last byte goes out were sent before the host
+// could have read that request: a late reply to the one before (its reply window closed
+// before its bytes came in). Read now, they are stale; read after the request, their seq
+// would pass them off as the answer to this repeat, and a second late reply would go unseen.
+void ValSimulator::drop_replies_before_request_end() {
+  std::array<std::uint8_t, 512> buf{};
+  bool dropped = false;
+  for (;;) {
+    const IoResult got = alter_.read_some(buf, 0);
+    if (got.status != IoStatus::kOk || got.bytes == 0) break;
+    feed_alter_bytes({buf.data(), got.bytes}, clock_.now(), nullptr, nullptr);
+    dropped = true;
+  }
+  // The rest of a frame cut in two by this read is stale as well: start hunting afresh.
+  if (dropped && decoder_.in_frame()) {
+    decoder_.reset();
+    reply_frame_bytes_ = 0;
+    ++stats_.stale_replies;
+  }
 }
 
 // Real time, as a fair witness: VAL judges the reply on its own time, a clock that stops

@@ -182,6 +182,7 @@ class ValSimulator {
   std::vector<std::string> abort_program();
   bool handshake(AlterMode mode);
   void send_request(rt::Nanos t0);
+  void drop_replies_before_request_end();
   void write_junk(std::uint64_t cycle);
   bool await_reply(rt::Nanos t0, rt::Nanos deadline, PathReply& reply);
   bool await_reply_real(rt::Nanos t0, rt::Nanos deadline, PathReply& reply);
