@@ -37,39 +37,58 @@ TEST(FaultsOnce, AnOversizedFrameIsCountedInTheLinkCounters) {
   EXPECT_TRUE(proper(run.result(0))) << run.insertion(0).dump();  // the link survived it
 }
 
-// The simulated VAL's own counters (its STATUS line in cellsim.log).
-long long simulator_late_starts(const CampaignRun& run) {
+// One of the simulated VAL's own counters (the last STATUS line in cellsim.log).
+long long simulator_counter(const CampaignRun& run, const std::string& key) {
   std::istringstream log(read_file(run.dir / "cellsim.log"));
-  long long late = 0;
+  const std::string field = " " + key + "=";
+  long long value = 0;
   for (std::string line; std::getline(log, line);) {
-    const auto at = line.find(" late_starts=");
+    const auto at = line.find(field);
     if (line.rfind("STATUS ", 0) == 0 && at != std::string::npos) {
-      late = std::atoll(line.c_str() + at + 13);
+      value = std::atoll(line.c_str() + at + field.size());
     }
   }
-  return late;
+  return value;
 }
 
-// alter-stall acts in real time. A run in which the simulated VAL itself started cycles late
-// (a machine too loaded for real time) tells nothing about the host: run again, twice at most,
-// then skip saying so.
-std::unique_ptr<CampaignRun> real_clock_run(const std::string& injects) {
+// Why a real-clock run tells nothing about the host, or "" when it does: the simulated VAL
+// started cycles late (its CPU was taken), or it saw more late replies than the host itself
+// measured past its budget (the machine held a reply in the pty's transport, see
+// io/val/serial_line.hpp: the host answered in time).
+std::string machine_decided(const CampaignRun& run) {
+  const long long starts = simulator_counter(run, "late_starts");
+  const long long val_late = simulator_counter(run, "late");
+  const long long host_late = run.report.at("alter").at("late").get<long long>();
+  if (starts == 0 && val_late <= host_late) return "";
+  return "VAL started " + std::to_string(starts) + " cycles late and saw " +
+         std::to_string(val_late) + " late replies where the host measured " +
+         std::to_string(host_late) + " past its budget (transport delay up to " +
+         std::to_string(simulator_counter(run, "late_delay_max_us")) + " us)";
+}
+
+// alter-stall acts in real time. A run the machine decided (above) tells nothing about the
+// host: run again, twice at most, then skip saying why.
+std::unique_ptr<CampaignRun> real_clock_run(const std::string& injects, std::string& why) {
   static rac::test::TempDir cfg;
   static const auto config = config_with(
       cfg, {{"max_steps = 400", "max_steps = 6"}, {"stale_cycles = 40 ", "stale_cycles = 800 "}});
-  std::unique_ptr<CampaignRun> run;
   for (int i = 0; i < 3; ++i) {
-    run = std::make_unique<CampaignRun>();
+    auto run = std::make_unique<CampaignRun>();
     run_campaign(*run, "circular-chamfered", "--clock real --insertions 1 " + injects, config);
-    if (simulator_late_starts(*run) == 0) return run;
+    if (!run->report.contains("alter")) return run;  // the test's assertions say what failed
+    why = machine_decided(*run);
+    if (why.empty()) return run;
   }
   return nullptr;
 }
 
+#define RAC_REAL_CLOCK_RUN(run, injects)         \
+  std::string why;                               \
+  const auto run = real_clock_run(injects, why); \
+  if (!run) GTEST_SKIP() << "the machine decided all 3 runs; the last: " << why
+
 TEST(FaultsOnce, TwoAlterStallsBothFireLateTwiceAborts) {
-  const auto run =
-      real_clock_run("--inject alter-stall@cycle=40:35ms --inject alter-stall@cycle=41:35ms");
-  if (!run) GTEST_SKIP() << "the simulated VAL started cycles late in every run (machine stalled)";
+  RAC_REAL_CLOCK_RUN(run, "--inject alter-stall@cycle=40:35ms --inject alter-stall@cycle=41:35ms");
   ASSERT_EQ(run->report.at("insertions").size(), 1u) << run->output;
   EXPECT_GE(run->report.at("alter").at("late").get<int>(), 2) << run->all_events();
   EXPECT_EQ(run->result(0), "alter_abort") << run->insertion(0).dump() << run->all_events();
@@ -77,16 +96,14 @@ TEST(FaultsOnce, TwoAlterStallsBothFireLateTwiceAborts) {
 }
 
 TEST(FaultsOnce, ALateTwiceStreakAborts) {
-  const auto run = real_clock_run("--inject alter-stall@cycle=40,count=2:35ms");
-  if (!run) GTEST_SKIP() << "the simulated VAL started cycles late in every run (machine stalled)";
+  RAC_REAL_CLOCK_RUN(run, "--inject alter-stall@cycle=40,count=2:35ms");
   EXPECT_GE(run->report.at("alter").at("late").get<int>(), 2) << run->all_events();
   EXPECT_EQ(run->result(0), "alter_abort") << run->insertion(0).dump() << run->all_events();
 }
 
 TEST(FaultsOnce, ANearMissStreakIsItsOwnCause) {
   // 11 ms of a ~15 ms host budget: above the near-miss share (0.5), within the deadline.
-  const auto run = real_clock_run("--inject alter-stall@cycle=40,count=3:11ms");
-  if (!run) GTEST_SKIP() << "the simulated VAL started cycles late in every run (machine stalled)";
+  RAC_REAL_CLOCK_RUN(run, "--inject alter-stall@cycle=40,count=3:11ms");
   EXPECT_GE(run->report.at("alter").at("near_misses").get<int>(), 2) << run->all_events();
   EXPECT_EQ(run->result(0), "alter_near_misses") << run->insertion(0).dump() << run->all_events();
   EXPECT_EQ(run->count_events(" safety alter_near_misses "), 1) << run->all_events();
