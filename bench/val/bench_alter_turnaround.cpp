@@ -53,8 +53,8 @@ int main(int argc, char** argv) {
     args.push_back("--never-abort");  // count every late reply over the whole run
     const std::string history = "/tmp/rac-bench-alter-" + std::to_string(::getpid()) + ".csv";
     val::ValsimProcess valsim(dir / "valsim", args, history);
-    val::SerialLine alter = val::SerialLine::open({valsim.alter_pty(), baud});
-    val::SupervisorTerminal terminal(val::SerialLine::open({valsim.supervisor_pty(), 9600}));
+    val::SerialLine alter = val::SerialLine::open({valsim.alter_line(), baud});
+    val::SupervisorTerminal terminal(val::SerialLine::open({valsim.supervisor_line(), 9600}));
 
     cell::AlterSchedulerConfig config;
     config.timing = {rt::from_millis(period_ms), no_wire_time ? 0 : baud};

@@ -248,13 +248,25 @@ int run_cell(const RunOptions& o) {
   dsp_config.noise_seed = static_cast<std::uint32_t>(o.seed * 7 + 5);
   jr3::DspEmulator dsp(area.area, dsp_config);
 
-  val::PtyPair alter_pty;
-  val::PtyPair supervisor_pty;
+  // Both lines are socket cables unless --wire pty asks for the pty pairs (whose delivery a
+  // loaded machine delays in a kernel worker: see SocketCable in io/val/serial_line.hpp).
+  std::optional<val::PtyPair> alter_pty, supervisor_pty;
+  std::optional<val::SocketCable> alter_cable, supervisor_cable;
+  auto robot_end = [&o](std::optional<val::PtyPair>& pty, std::optional<val::SocketCable>& cable,
+                        const char* stem) {
+    if (o.wire == "pty") return pty.emplace().take_master();
+    return cable.emplace(stem).take_end();
+  };
+  val::SerialLine alter_end = robot_end(alter_pty, alter_cable, "alter");
+  val::SerialLine supervisor_end = robot_end(supervisor_pty, supervisor_cable, "supervisor");
+  const std::string alter_path = alter_pty ? alter_pty->slave_path() : alter_cable->path();
+  const std::string supervisor_path =
+      supervisor_pty ? supervisor_pty->slave_path() : supervisor_cable->path();
   val::ValSimConfig vc;
   vc.alter.period = rt::from_millis(o.period_ms);
   vc.alter.baud = o.baud;
   vc.home = val::Pose{0.0, 0.0, config.start_height_mm, 0.0, 0.0, 0.0};
-  val::ValSimulator val(vc, alter_pty.take_master(), supervisor_pty.take_master(), clock,
+  val::ValSimulator val(vc, std::move(alter_end), std::move(supervisor_end), clock,
                         lockstep ? val::TimingMode::kLockStep : val::TimingMode::kRealTime);
   val.set_arm(&cell);
   // Lock-step: simulated time stands still while VAL waits for the host, however long that
@@ -271,8 +283,8 @@ int run_cell(const RunOptions& o) {
   std::signal(SIGPIPE, SIG_IGN);
   if (lockstep) std::cout << "clock=" << sim_clock->name() << "\n";
   std::cout << "jr3=" << jr3_name << "\n"
-            << "alter=" << alter_pty.slave_path() << "\n"
-            << "supervisor=" << supervisor_pty.slave_path() << "\n"
+            << "alter=" << alter_path << "\n"
+            << "supervisor=" << supervisor_path << "\n"
             << "parts=" << o.parts << "\n"
             << vc.alter.describe() << "\n"
             << "ready" << std::endl;

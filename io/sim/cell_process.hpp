@@ -65,6 +65,7 @@ struct RunOptions {
   int val_cpu = -1;
   int val_priority = 70;
   double place[3] = {0.0, 0.0, 0.0};
+  std::string wire = "socket";  ///< the lines: "socket" cables or "pty" pairs
 };
 
 /// Runs the cell until stopped. @return the process exit code.

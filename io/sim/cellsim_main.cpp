@@ -109,6 +109,11 @@ int main(int argc, char** argv) {
       ->add_option("--val-priority", run.val_priority,
                    "real clock: SCHED_FIFO priority of VAL's thread (0: normal)")
       ->check(CLI::Range(0, 99));
+  run_cmd
+      ->add_option("--wire", run.wire,
+                   "the lines created: socket (Unix socket cables, prompt under load) or pty")
+      ->check(CLI::IsMember({"socket", "pty"}))
+      ->capture_default_str();
   run_cmd->add_flag("--calibrated", run.calibrated, "start calibrated (no CALIBRATE needed)");
 
   rac::sim::TeachOptions teach;

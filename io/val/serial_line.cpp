@@ -2,13 +2,19 @@
 
 #include <fcntl.h>
 #include <poll.h>
+#include <sys/socket.h>
+#include <sys/un.h>
 #include <termios.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <array>
+#include <atomic>
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/serial_port.hpp>
 #include <boost/system/system_error.hpp>
 #include <cerrno>
+#include <cstddef>
 #include <cstdlib>
 #include <cstring>
 
@@ -20,6 +26,8 @@ struct SerialLine::Impl {
   std::unique_ptr<boost::asio::io_context> io;     // only for lines opened through Asio
   std::unique_ptr<boost::asio::serial_port> port;  // owns fd when set
   int fd = -1;
+  int listen_fd = -1;   // a socket cable's simulator end: the peer connects here
+  bool socket = false;  // fd is a stream socket (send with MSG_NOSIGNAL, no termios)
   std::string name;
 
   ~Impl() { close(); }
@@ -31,6 +39,14 @@ struct SerialLine::Impl {
     } else if (fd >= 0) {
       ::close(fd);
     }
+    fd = -1;
+    if (listen_fd >= 0) ::close(listen_fd);
+    listen_fd = -1;
+  }
+  // A cable's simulator end whose peer hung up: free the place for the next one, as a pty
+  // master whose slave is kept open sees no hang-up when its user closes the slave.
+  void drop_peer() noexcept {
+    if (fd >= 0) ::close(fd);
     fd = -1;
   }
 };
@@ -67,7 +83,25 @@ int wait_for(int fd, short events, rt::Nanos timeout) noexcept {
   }
 }
 
-bool is_hangup_errno(int err) noexcept { return err == EIO || err == ENXIO || err == EPIPE; }
+bool is_hangup_errno(int err) noexcept {
+  return err == EIO || err == ENXIO || err == EPIPE || err == ECONNRESET;
+}
+
+// An abstract-namespace Unix socket address for `name` (no file to clean up).
+sockaddr_un abstract_address(const std::string& name, socklen_t& length) {
+  sockaddr_un a{};
+  a.sun_family = AF_UNIX;
+  if (name.empty() || name.size() + 1 > sizeof a.sun_path) {
+    throw SerialError("unix:@" + name + ": socket name empty or longer than " +
+                      std::to_string(sizeof a.sun_path - 2) + " characters");
+  }
+  a.sun_path[0] = '\0';
+  name.copy(a.sun_path + 1, name.size());
+  length = static_cast<socklen_t>(offsetof(sockaddr_un, sun_path) + 1 + name.size());
+  return a;
+}
+
+constexpr std::string_view kSocketPrefix = "unix:@";
 
 }  // namespace
 
@@ -77,6 +111,7 @@ SerialLine& SerialLine::operator=(SerialLine&&) noexcept = default;
 SerialLine::~SerialLine() = default;
 
 SerialLine SerialLine::open(const SerialSettings& s) {
+  if (s.device.rfind(kSocketPrefix, 0) == 0) return connect_socket(s.device);
   using boost::asio::serial_port_base;
   auto impl = std::make_unique<Impl>();
   impl->name = s.device;
@@ -117,8 +152,67 @@ SerialLine SerialLine::adopt(int fd, std::string name) {
   return SerialLine(std::move(impl));
 }
 
+SerialLine SerialLine::connect_socket(const std::string& device) {
+  socklen_t length = 0;
+  const sockaddr_un a = abstract_address(device.substr(kSocketPrefix.size()), length);
+  auto impl = std::make_unique<Impl>();
+  impl->name = device;
+  impl->socket = true;
+  impl->fd = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  if (impl->fd < 0 || ::connect(impl->fd, reinterpret_cast<const sockaddr*>(&a), length) != 0) {
+    const int err = errno;
+    throw SerialError(device + ": cannot connect to the simulated cable: " + std::strerror(err));
+  }
+  const int flags = ::fcntl(impl->fd, F_GETFL);
+  if (flags < 0 || ::fcntl(impl->fd, F_SETFL, flags | O_NONBLOCK) != 0) {
+    const int err = errno;
+    throw SerialError(device + ": cannot set non-blocking mode: " + std::strerror(err));
+  }
+  return SerialLine(std::move(impl));
+}
+
+SerialLine SerialLine::listen_socket(const std::string& socket_name) {
+  socklen_t length = 0;
+  const sockaddr_un a = abstract_address(socket_name, length);
+  auto impl = std::make_unique<Impl>();
+  impl->name = std::string(kSocketPrefix) + socket_name;
+  impl->socket = true;
+  impl->listen_fd = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC | SOCK_NONBLOCK, 0);
+  if (impl->listen_fd < 0 ||
+      ::bind(impl->listen_fd, reinterpret_cast<const sockaddr*>(&a), length) != 0 ||
+      ::listen(impl->listen_fd, 4) != 0) {
+    const int err = errno;
+    throw SerialError(impl->name + ": cannot listen: " + std::strerror(err));
+  }
+  return SerialLine(std::move(impl));
+}
+
+bool SerialLine::await_peer(rt::Nanos timeout) noexcept {
+  if (impl_->fd >= 0 || impl_->listen_fd < 0) return impl_->fd >= 0;
+  if (wait_for(impl_->listen_fd, POLLIN, timeout) <= 0) return false;
+  impl_->fd = ::accept4(impl_->listen_fd, nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC);
+  return impl_->fd >= 0;
+}
+
 IoResult SerialLine::read_some(std::span<std::uint8_t> buffer, rt::Nanos timeout) noexcept {
   if (!is_open()) return {IoStatus::kClosed, 0, EBADF};
+  if (impl_->listen_fd >= 0) return read_cable_end(buffer, timeout);
+  return read_fd(buffer, timeout);
+}
+
+// The simulator's end of a cable: no peer yet, or one that hung up, reads as silence (the
+// pty's behaviour with its slave held open); the next peer to connect takes the place.
+IoResult SerialLine::read_cable_end(std::span<std::uint8_t> buffer, rt::Nanos timeout) noexcept {
+  const rt::Nanos until = timeout < 0 ? -1 : rt::real_clock().now() + timeout;
+  if (!await_peer(timeout)) return {IoStatus::kTimeout, 0, 0};
+  const rt::Nanos left = until < 0 ? -1 : std::max<rt::Nanos>(0, until - rt::real_clock().now());
+  const IoResult r = read_fd(buffer, left);
+  if (r.status != IoStatus::kClosed) return r;
+  impl_->drop_peer();
+  return {IoStatus::kTimeout, 0, 0};
+}
+
+IoResult SerialLine::read_fd(std::span<std::uint8_t> buffer, rt::Nanos timeout) noexcept {
   const int ev = wait_for(impl_->fd, POLLIN, timeout);
   if (ev == 0) return {IoStatus::kTimeout, 0, 0};
   if (ev < 0) return {IoStatus::kError, 0, errno};
@@ -139,9 +233,12 @@ IoResult SerialLine::read_some(std::span<std::uint8_t> buffer, rt::Nanos timeout
 
 IoResult SerialLine::write_all(std::span<const std::uint8_t> bytes, rt::Nanos timeout) noexcept {
   if (!is_open()) return {IoStatus::kClosed, 0, EBADF};
+  if (impl_->listen_fd >= 0 && !await_peer(timeout)) return {IoStatus::kTimeout, 0, 0};
   std::size_t done = 0;
   while (done < bytes.size()) {
-    const ssize_t n = ::write(impl_->fd, bytes.data() + done, bytes.size() - done);
+    const ssize_t n =
+        impl_->socket ? ::send(impl_->fd, bytes.data() + done, bytes.size() - done, MSG_NOSIGNAL)
+                      : ::write(impl_->fd, bytes.data() + done, bytes.size() - done);
     if (n > 0) {
       done += static_cast<std::size_t>(n);
       continue;
@@ -149,6 +246,10 @@ IoResult SerialLine::write_all(std::span<const std::uint8_t> bytes, rt::Nanos ti
     const int err = errno;
     if (n < 0 && err == EINTR) continue;
     if (n < 0 && err != EAGAIN) {
+      if (impl_->listen_fd >= 0 && is_hangup_errno(err)) {
+        impl_->drop_peer();  // the bytes go nowhere, as into a pty nobody reads
+        return {IoStatus::kOk, bytes.size(), 0};
+      }
       return {is_hangup_errno(err) ? IoStatus::kClosed : IoStatus::kError, done, err};
     }
     const int ev = wait_for(impl_->fd, POLLOUT, timeout);
@@ -160,11 +261,24 @@ IoResult SerialLine::write_all(std::span<const std::uint8_t> bytes, rt::Nanos ti
 }
 
 void SerialLine::discard_input() noexcept {
-  if (is_open()) ::tcflush(impl_->fd, TCIFLUSH);
+  if (!is_open() || impl_->fd < 0) return;
+  if (!impl_->socket) {
+    ::tcflush(impl_->fd, TCIFLUSH);
+    return;
+  }
+  std::array<std::uint8_t, 256> sink{};
+  while (::recv(impl_->fd, sink.data(), sink.size(), MSG_DONTWAIT) > 0) {
+  }
 }
 
-int SerialLine::native_handle() const noexcept { return impl_ ? impl_->fd : -1; }
-bool SerialLine::is_open() const noexcept { return impl_ && impl_->fd >= 0; }
+int SerialLine::native_handle() const noexcept {
+  if (!impl_) return -1;
+  // A cable end still waiting for its peer: the listening socket polls readable when it comes.
+  return impl_->fd >= 0 ? impl_->fd : impl_->listen_fd;
+}
+bool SerialLine::is_open() const noexcept {
+  return impl_ && (impl_->fd >= 0 || impl_->listen_fd >= 0);
+}
 const std::string& SerialLine::name() const noexcept {
   static const std::string kNone = "(moved-from line)";
   return impl_ ? impl_->name : kNone;
@@ -226,6 +340,23 @@ SerialLine PtyPair::take_master() {
 void PtyPair::release_keepalive() noexcept {
   if (keepalive_slave_ >= 0) ::close(keepalive_slave_);
   keepalive_slave_ = -1;
+}
+
+// ---- SocketCable ----
+
+SocketCable::SocketCable(const std::string& stem) {
+  static std::atomic<unsigned> counter{0};
+  const std::string name =
+      "rac-" + stem + "-" + std::to_string(::getpid()) + "-" + std::to_string(counter.fetch_add(1));
+  end_.emplace(SerialLine::listen_socket(name));
+  path_ = end_->name();
+}
+
+SerialLine SocketCable::take_end() {
+  if (!end_) throw SerialError(path_ + ": the cable's end is already taken");
+  SerialLine end = std::move(*end_);
+  end_.reset();
+  return end;
 }
 
 }  // namespace rac::val

@@ -1,5 +1,6 @@
 #pragma once
-// A serial line (real tty or pty) opened once, then read and written synchronously.
+// A serial line (real tty, pty, or a simulator's socket cable) opened once, then read and
+// written synchronously.
 //
 // Opening uses Boost.Asio's serial_port (device, baud, 8N1, no flow control) and then puts
 // the descriptor into raw mode (cfmakeraw: no echo, no line editing, no CR/LF mapping), so
@@ -23,11 +24,14 @@
 //    receive FIFO trigger / timeout (bytes reach the flip buffer sooner); on PREEMPT_RT give
 //    the UART's IRQ thread (irq/NN-ttyS1) SCHED_FIFO above the ALTER thread (chrt -f -p 95),
 //    and the unbound kworkers a real-time priority or a CPU without SCHED_OTHER load.
-// The development machine is shared, so none of this is set here: instead the simulated VAL
-// reports a reply late in the transport as such (val_simulator.hpp), never as the host's.
+// The development machine is shared, so none of this is set here. The simulators therefore
+// use a SocketCable (below) by default, whose bytes never wait for that worker; on a pty
+// (`--wire pty`) the simulated VAL reports a reply late in the transport as such
+// (val_simulator.hpp), never as the host's.
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 
@@ -36,8 +40,9 @@
 namespace rac::val {
 
 struct SerialSettings {
-  std::string device;  // e.g. /dev/ttyS1 or a pty slave /dev/pts/N
-  int baud = 38400;    // a standard rate: 1200..460800
+  // e.g. /dev/ttyS1, a pty slave /dev/pts/N, or a simulator's socket cable "unix:@NAME"
+  std::string device;
+  int baud = 38400;  // a standard rate: 1200..460800
 };
 
 /// Outcome of one I/O call on the line.
@@ -62,6 +67,10 @@ class SerialLine {
   /// Adopts an open descriptor (e.g. a pty master); sets it raw and non-blocking.
   /// @throw SerialError when the descriptor is not a terminal.
   static SerialLine adopt(int fd, std::string name);
+  /// The simulator's end of a socket cable (see SocketCable): listens on the abstract Unix
+  /// socket `socket_name`; the peer opens "unix:@<socket_name>" with open(). Not RT.
+  /// @throw SerialError when the name is taken or too long.
+  static SerialLine listen_socket(const std::string& socket_name);
 
   SerialLine(SerialLine&&) noexcept;
   SerialLine& operator=(SerialLine&&) noexcept;
@@ -78,6 +87,7 @@ class SerialLine {
   /// Discards bytes received but not read (tcflush TCIFLUSH). Not RT.
   void discard_input() noexcept;
 
+  /// The descriptor to poll for input (a cable end without its peer: the listening socket).
   [[nodiscard]] int native_handle() const noexcept;
   [[nodiscard]] bool is_open() const noexcept;
   [[nodiscard]] const std::string& name() const noexcept;
@@ -87,6 +97,10 @@ class SerialLine {
  private:
   struct Impl;
   explicit SerialLine(std::unique_ptr<Impl> impl) noexcept;
+  static SerialLine connect_socket(const std::string& device);
+  bool await_peer(rt::Nanos timeout) noexcept;
+  IoResult read_cable_end(std::span<std::uint8_t> buffer, rt::Nanos timeout) noexcept;
+  IoResult read_fd(std::span<std::uint8_t> buffer, rt::Nanos timeout) noexcept;
   std::unique_ptr<Impl> impl_;
 };
 
@@ -114,6 +128,26 @@ class PtyPair {
   int master_ = -1;
   int keepalive_slave_ = -1;  // keeps the master from reading EIO before the slave is opened
   std::string slave_path_;
+};
+
+/// The simulators' cable: a stream socket in place of a pty. A pty's bytes reach their reader
+/// through a kernel worker (see the top of this file), which ordinary load can hold for
+/// milliseconds: a simulated VAL would then see late replies the host sent in time. A Unix
+/// socket's write queues the bytes on the reader and wakes it in the writer's own context, so
+/// the simulated wire is as prompt as the two threads at its ends. Same shape as PtyPair: the
+/// simulator keeps take_end(), the host opens path() like a device; a peer that hangs up
+/// frees the cable for the next one (as a pty slave that is closed and opened again).
+class SocketCable {
+ public:
+  /// Listens on a unique abstract socket (`stem`-pid-counter). @throw SerialError.
+  explicit SocketCable(const std::string& stem);
+  [[nodiscard]] const std::string& path() const noexcept { return path_; }
+  /// Hands the simulator's end over as a SerialLine. @throw SerialError when already taken.
+  [[nodiscard]] SerialLine take_end();
+
+ private:
+  std::optional<SerialLine> end_;
+  std::string path_;
 };
 
 }  // namespace rac::val

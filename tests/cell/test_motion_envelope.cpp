@@ -3,7 +3,9 @@
 // and a move that would leave it is never sent and trips its own safety cause.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 
 #include "rt/cell/controller/alter_motion_port.hpp"
@@ -130,6 +132,70 @@ TEST(AlterMotionPortEnvelope, WithoutAFreshRequestTheOriginIsNotGuessed) {
   EXPECT_FALSE(t.port.move(pose_of(0.4, 0, 0)));
   EXPECT_EQ(t.commands.size_approx(), 0u);
   EXPECT_TRUE(t.safety.active(SafetyCause::kLinkLost));
+}
+
+// A clock whose every sleep lasts `stall` (the insertion thread is not real-time: on a loaded
+// machine it can wake long after it asked) and runs `during` first, as if the ALTER thread
+// had worked meanwhile.
+class StallingClock final : public rt::Clock {
+ public:
+  rt::Nanos stall = 0;
+  std::function<void()> during;
+  [[nodiscard]] rt::Nanos now() const noexcept override { return now_; }
+  bool sleep_until(rt::Nanos deadline) noexcept override {
+    if (during) during();
+    now_ = std::max(deadline, now_ + stall);
+    return true;
+  }
+  [[nodiscard]] rt::ClockKind kind() const noexcept override { return rt::ClockKind::kReal; }
+
+ private:
+  rt::Nanos now_ = 1;
+};
+
+TEST(AlterMotionPortStall, AMoveConfirmedWhileTheCallerWasStalledIsNotLost) {
+  rt::SpscChannel<MotionCommand> commands{8};
+  rt::SpscChannel<MotionCompletion> completions{8};
+  rt::Mailbox<LinkStatus> status{LinkStatus{}};
+  Safety safety;
+  StallingClock clock;
+  const rt::Nanos confirm_timeout = 100 * rt::kNanosPerMilli;
+  AlterMotionPort port{
+      commands,
+      completions,
+      status,
+      safety,
+      clock,
+      confirm_timeout,
+      EnvelopeConfig{.lateral_mm = 20, .up_mm = 20, .down_mm = 20, .rotation_deg = 20},
+      1.0,
+      1.0};
+  LinkStatus s;
+  s.state = LinkState::kActive;
+  s.requests = 1;
+  status.publish(s);
+  port.start_envelope_here();
+  s.requests = 2;
+  status.publish(s);
+  ASSERT_TRUE(port.settle_origin());
+  // The caller sleeps once for 300 ms (3 confirm timeouts): meanwhile the ALTER side takes the
+  // move, VAL confirms it, and 20 more requests go by.
+  clock.stall = 3 * confirm_timeout;
+  clock.during = [&] {
+    if (auto cmd = commands.try_pop()) {
+      MotionCompletion c;
+      c.command_seq = cmd->seq;
+      c.pose.x = 0.5;
+      ASSERT_TRUE(completions.try_push(c));
+      s.requests += 20;
+      s.pose.x = 0.5;
+      status.publish(s);
+    }
+  };
+  const auto reached = port.move(pose_of(0.5, 0, 0));
+  ASSERT_TRUE(reached) << "safety: " << safety.describe_active();
+  EXPECT_DOUBLE_EQ((*reached)[0], 0.5);
+  EXPECT_FALSE(safety.active(SafetyCause::kLinkLost));
 }
 
 }  // namespace

@@ -3,7 +3,7 @@
 # valsim as its own process at the real 28 ms period.
 rac_add_gtest(rac_test_val
   SOURCES test_frame_codec.cpp test_alter_messages.cpp test_link_timing.cpp test_fault_plan.cpp
-          test_supervisor_terminal.cpp
+          test_supervisor_terminal.cpp test_socket_cable.cpp
   LIBS rac_valsim LABELS unit)
 rac_add_gtest(rac_test_alter_scheduler
   SOURCES test_alter_scheduler_step.cpp test_val_simulator_lockstep.cpp

@@ -15,9 +15,9 @@ void AlterLinkTest::launch(const std::vector<std::string>& valsim_args) {
   args.insert(args.end(), {"--priority", "70"});
   valsim_ = std::make_unique<val::ValsimProcess>(bin_dir() / "valsim", args,
                                                  (dir_ / "history.csv").string());
-  alter_.emplace(val::SerialLine::open({valsim_->alter_pty(), val::kDefaultAlterBaud}));
+  alter_.emplace(val::SerialLine::open({valsim_->alter_line(), val::kDefaultAlterBaud}));
   terminal_.emplace(
-      val::SerialLine::open({valsim_->supervisor_pty(), val::kDefaultSupervisorBaud}));
+      val::SerialLine::open({valsim_->supervisor_line(), val::kDefaultSupervisorBaud}));
   sched_ = std::make_unique<cell::AlterScheduler>(config_, *alter_, rt::real_clock(), commands_,
                                                   completions_, status_, &events_);
   (void)sched_->start({"rac-alter", -1, 80, 64 * 1024});
@@ -42,13 +42,17 @@ void AlterLinkTest::supervise(const std::string& command) {
 
 std::string AlterLinkTest::machine_delay_beyond(long staged_late) {
   const long late = valsim_->status_value("late");
-  if (late <= staged_late) return "";
-  char buf[300];
+  // A cycle VAL itself started late (its CPU was taken for more than a tenth of a period) can
+  // make the host see silence where VAL was only held up: that outcome is the machine's too.
+  const long late_starts = valsim_->status_value("late_starts");
+  if (late <= staged_late && late_starts == 0) return "";
+  char buf[360];
   std::snprintf(buf, sizeof buf,
-                "the machine delayed a reply: VAL saw %ld late (%ld staged); host turnaround max "
+                "the machine delayed the link: VAL saw %ld late (%ld staged) and started %ld "
+                "cycles late; host turnaround max "
                 "%.0f us over %llu replies (%llu past its budget); beyond the wire at VAL up to "
                 "%lld us; VAL's own lag (not charged) up to %lld us",
-                late, staged_late, sched_->monitor().used().summary().max_us,
+                late, staged_late, late_starts, sched_->monitor().used().summary().max_us,
                 static_cast<unsigned long long>(sched_->monitor().used().summary().count),
                 static_cast<unsigned long long>(sched_->monitor().missed()),
                 valsim_->status_value("late_delay_max_us"),

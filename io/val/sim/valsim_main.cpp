@@ -1,11 +1,13 @@
 // valsim: the simulated VAL II controller as its own process (robot side of both lines).
 //
-//   valsim [--alter PATH --supervisor PATH] [--period-ms 28] [--baud 38400] [--no-wire-time]
-//          [--fault squeeze@12:20 ...] [--history FILE] [--calibrated] [--cpu N --priority P]
+//   valsim [--alter PATH --supervisor PATH] [--wire socket|pty] [--period-ms 28] [--baud 38400]
+//          [--no-wire-time] [--fault squeeze@12:20 ...] [--history FILE] [--calibrated]
+//          [--cpu N --priority P]
 //
-// Without --alter/--supervisor it creates two pty pairs and prints, before anything else,
-//   ALTER_PTY /dev/pts/N
-//   SUPERVISOR_PTY /dev/pts/M
+// Without --alter/--supervisor it creates two lines - socket cables (the default: prompt under
+// load, see SocketCable) or pty pairs (--wire pty) - and prints, before anything else,
+//   ALTER_LINE unix:@rac-alter-... (or /dev/pts/N)
+//   SUPERVISOR_LINE unix:@rac-supervisor-... (or /dev/pts/M)
 // for the host to open. stdin takes the same commands as the supervisor line (plus FAULT and
 // QUIT); each reply ends with a line ".". Events go to stderr.
 #include <CLI/CLI.hpp>
@@ -68,10 +70,15 @@ int main(int argc, char** argv) {
   double ack_timeout_ms = 500.0;
   std::vector<std::string> fault_specs;
   int cpu = -1, priority = 0;
+  std::string wire = "socket";
   app.add_option("--alter", alter_path,
-                 "robot side of the ALTER line (default: create a pty pair)");
+                 "robot side of the ALTER line (default: create one, see --wire)");
   app.add_option("--supervisor", supervisor_path,
-                 "robot side of the supervisor line (default: create a pty pair)");
+                 "robot side of the supervisor line (default: create one, see --wire)");
+  app.add_option("--wire", wire,
+                 "lines created: socket (a Unix socket cable, prompt under load) or pty")
+      ->check(CLI::IsMember({"socket", "pty"}))
+      ->capture_default_str();
   app.add_option("--period-ms", period_ms, "ALTER period [ms]")->check(CLI::Range(1.0, 1000.0));
   app.add_option("--baud", baud, "ALTER line baud rate")->check(CLI::Range(1200, 4000000));
   app.add_option("--supervisor-baud", supervisor_baud, "supervisor line baud rate")
@@ -97,19 +104,25 @@ int main(int argc, char** argv) {
     config.ack_timeout = rac::rt::from_millis(ack_timeout_ms);
     config.never_abort = never_abort;
     std::optional<rac::val::PtyPair> alter_pty, supervisor_pty;
-    rac::val::SerialLine alter_line = [&] {
-      if (!alter_path.empty()) return rac::val::SerialLine::open({alter_path, baud});
-      alter_pty.emplace();
-      return alter_pty->take_master();
-    }();
-    rac::val::SerialLine supervisor_line = [&] {
-      if (!supervisor_path.empty())
-        return rac::val::SerialLine::open({supervisor_path, supervisor_baud});
-      supervisor_pty.emplace();
-      return supervisor_pty->take_master();
-    }();
-    if (alter_pty) std::cout << "ALTER_PTY " << alter_pty->slave_path() << "\n";
-    if (supervisor_pty) std::cout << "SUPERVISOR_PTY " << supervisor_pty->slave_path() << "\n";
+    // The robot's end of a line: the device given, else a new socket cable or pty pair.
+    auto robot_end = [&](const std::string& device, int line_baud, const char* stem,
+                         std::optional<rac::val::PtyPair>& pty, std::string& host_path) {
+      if (!device.empty()) return rac::val::SerialLine::open({device, line_baud});
+      if (wire == "pty") {
+        pty.emplace();
+        host_path = pty->slave_path();
+        return pty->take_master();
+      }
+      rac::val::SocketCable cable(stem);
+      host_path = cable.path();
+      return cable.take_end();
+    };
+    std::string alter_host, supervisor_host;
+    rac::val::SerialLine alter_line = robot_end(alter_path, baud, "alter", alter_pty, alter_host);
+    rac::val::SerialLine supervisor_line =
+        robot_end(supervisor_path, supervisor_baud, "supervisor", supervisor_pty, supervisor_host);
+    if (!alter_host.empty()) std::cout << "ALTER_LINE " << alter_host << "\n";
+    if (!supervisor_host.empty()) std::cout << "SUPERVISOR_LINE " << supervisor_host << "\n";
     std::cout << config.alter.describe() << std::endl;
 
     rac::val::ValSimulator sim(config, std::move(alter_line), std::move(supervisor_line),

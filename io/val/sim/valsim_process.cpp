@@ -43,14 +43,15 @@ ValsimProcess::ValsimProcess(const std::filesystem::path& exe_path,
   if (rc != 0) throw ValError("valsim: cannot start " + exe);
   for (int i = 0; i < 3; ++i) {
     const std::string line = read_line();
-    if (line.rfind("ALTER_PTY ", 0) == 0)
-      alter_pty_ = line.substr(10);
-    else if (line.rfind("SUPERVISOR_PTY ", 0) == 0)
-      supervisor_pty_ = line.substr(15);
+    if (line.rfind("ALTER_LINE ", 0) == 0)
+      alter_line_ = line.substr(11);
+    else if (line.rfind("SUPERVISOR_LINE ", 0) == 0)
+      supervisor_line_ = line.substr(16);
     else
       link_line_ = line;
   }
-  if (alter_pty_.empty() || supervisor_pty_.empty()) throw ValError("valsim: no pty names printed");
+  if (alter_line_.empty() || supervisor_line_.empty())
+    throw ValError("valsim: no line names printed");
 }
 
 ValsimProcess::~ValsimProcess() {

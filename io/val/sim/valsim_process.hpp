@@ -22,8 +22,8 @@ class ValsimProcess {
   ValsimProcess& operator=(const ValsimProcess&) = delete;
   ~ValsimProcess();
 
-  [[nodiscard]] const std::string& alter_pty() const { return alter_pty_; }
-  [[nodiscard]] const std::string& supervisor_pty() const { return supervisor_pty_; }
+  [[nodiscard]] const std::string& alter_line() const { return alter_line_; }
+  [[nodiscard]] const std::string& supervisor_line() const { return supervisor_line_; }
   [[nodiscard]] const std::string& link_description() const { return link_line_; }
 
   /// Runs a command through valsim's stdin; returns its reply lines.
@@ -41,7 +41,7 @@ class ValsimProcess {
   int to_child_ = -1;
   int from_child_ = -1;
   std::string buffered_;
-  std::string alter_pty_, supervisor_pty_, link_line_, history_file_;
+  std::string alter_line_, supervisor_line_, link_line_, history_file_;
   std::vector<AppliedReply> history_;
 };
 

@@ -84,18 +84,23 @@ std::optional<Pose> AlterMotionPort::move(const Pose& increment) {
   const rt::Nanos give_up = clock_.now() + confirm_timeout_;
   const rt::Nanos backstop = clock_.now() + 10 * confirm_timeout_;
   for (;;) {
-    if (clock_.now() >= give_up) {
-      const LinkStatus& st = status_.read();
-      // The link's own fault (silence, VAL's abort, a broken line) names the cause itself.
-      if (st.state != LinkState::kActive) return await_link_cause(seq);
-      const bool link_went_on = st.requests >= requests_before + kConfirmRequests;
-      if (link_went_on || clock_.now() >= backstop) break;
-    }
+    // The link's status is read before the completions are drained, and judged after: this
+    // thread is not real-time and can wake after a long stall to find the link many requests
+    // on, with the completion of its move already queued (under stress-ng that ended a good
+    // insertion link_lost). Only a link that went on without confirming the move loses it.
+    const bool past = clock_.now() >= give_up;
+    const LinkStatus st = status_.read();
     while (auto c = completions_.try_pop()) {
       if (c->command_seq != seq) continue;
       if (c->clamped) ++clamped_;
       if (c->outcome != CompletionOutcome::kApplied) return std::nullopt;
       return to_pose(c->pose);
+    }
+    if (past) {
+      // The link's own fault (silence, VAL's abort, a broken line) names the cause itself.
+      if (st.state != LinkState::kActive) return await_link_cause(seq);
+      const bool link_went_on = st.requests >= requests_before + kConfirmRequests;
+      if (link_went_on || clock_.now() >= backstop) break;
     }
     if (!safety_.motion_allowed() && commands_.size_approx() > 0) return std::nullopt;
     if (!clock_.sleep_until(clock_.now() + kPoll)) return std::nullopt;
