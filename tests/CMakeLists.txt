@@ -29,7 +29,7 @@ function(rac_add_gtest name)
 endfunction()
 
 add_subdirectory(rt_core)
-foreach(layer nnc jr3 val sim cell console desk)
+foreach(layer nnc jr3 val sim cell console desk recording)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
     add_subdirectory(${layer})
   endif()

@@ -3,7 +3,8 @@
 // Live mode (--shm NAME): creates the POSIX shm data area NAME, runs DspEmulator at 8 kHz on
 // a rac::rt::Clock (the real clock, or the lock-step SimClock NAME given by --sim-clock, as a
 // registered participant) and feeds it from a constant level (--constant), a CSV replay
-// (--replay, looped) and a script (--script, dsp_script.hpp), added together. --rate 0 runs as
+// (--replay, looped; the format, old files and rac's recordings, is in io/jr3/csv_replay.hpp)
+// and a script (--script, dsp_script.hpp), added together. --rate 0 runs as
 // fast as possible (real clock only), which tests use to stress torn reads. It stops at
 // --samples, at a script's `end`, on SIGINT/SIGTERM, or when the simulated clock shuts down,
 // and unlinks NAME on the way out.
@@ -80,7 +81,10 @@ int run_offline(const Options& o) {
       std::cerr << "jr3sim: internal error: torn read in offline mode\n";
       return 2;
     }
-    rows.push_back({replay.time_of(n), r.wrench});
+    rac::jr3::TimedWrench row;
+    row.t = replay.time_of(n);
+    row.wrench = r.wrench;
+    rows.push_back(row);
   }
   rac::jr3::write_wrench_csv(o.out, rows);
   return 0;
@@ -161,7 +165,9 @@ int main(int argc, char** argv) {
   app.add_option("--sim-clock", o.sim_clock,
                  "pace on this lock-step SimClock instead of real time");
   app.add_option("--script", o.script, "scripted input and faults (see io/jr3/dsp_script.hpp)");
-  app.add_option("--replay", o.replay, "CSV of raw samples t,fx,fy,fz,mx,my,mz (any rate)");
+  app.add_option("--replay", o.replay,
+                 "CSV of raw samples: t,fx,fy,fz,mx,my,mz (any rate) or a recording of rac "
+                 "(format: io/jr3/csv_replay.hpp)");
   app.add_option("--constant", o.constant, "constant raw level fx fy fz mx my mz")->expected(6);
   app.add_option("--filter", o.filter, "offline: the filter to write (0..6)")
       ->check(CLI::Range(0, 6));

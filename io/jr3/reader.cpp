@@ -35,11 +35,13 @@ bool Reader::read_filter(int k, FilterReading& out) noexcept {
   if (k < 0 || k >= kFilterCount) return false;
   const std::uint32_t at = offset::filter(k);
   std::array<std::int16_t, kForceArrayChannels> counts{};
+  std::array<std::int16_t, kAxes> raw{};
   for (int attempt = 0; attempt <= max_retries_; ++attempt) {
     // Seqlock order: sequence and count1 first (acquire), data, then fence and re-check.
     const std::uint16_t seq_before = area_.load_acquire(offset::kEmulatorUpdateSeq);
     const std::uint16_t count_before = area_.load_acquire(offset::kCount1);
     for (std::uint32_t i = 0; i < kForceArrayChannels; ++i) counts[i] = area_.load_signed(at + i);
+    for (int i = 0; i < kAxes; ++i) raw[i] = area_.load_signed(offset::raw_data(1 + i));
     std::atomic_thread_fence(std::memory_order_acquire);
     const std::uint16_t count_after = area_.load(offset::kCount1);
     const std::uint16_t seq_after = area_.load(offset::kEmulatorUpdateSeq);
@@ -51,6 +53,7 @@ bool Reader::read_filter(int k, FilterReading& out) noexcept {
     out.v1 = counts_to_units(counts[6], full_scale_[6]);
     out.v2 = counts_to_units(counts[7], full_scale_[7]);
     out.count1 = count_after;
+    out.raw = raw;
     out.retries = static_cast<std::uint16_t>(attempt);
     return true;
   }

@@ -33,6 +33,9 @@ struct FilterReading {
   double v2 = 0;                   // moment vector magnitude [lb·in]
   std::uint16_t count1 = 0;        // count1 the reading belongs to
   std::uint16_t retries = 0;       // torn attempts before this one
+  /// The raw ADC words (raw_channels 1..6: fx..mz) of the same sample: the DSP's input, read in
+  /// the same consistent attempt (a recording keeps them so that a replay is exact).
+  std::array<std::int16_t, kAxes> raw{};
 };
 
 /// Min and max peaks of the 8 words at peak_address, scaled with the filter full scales.

@@ -6,6 +6,7 @@
 #include <set>
 
 #include "nnc/motion.hpp"
+#include "rt/cell/app/record_commands.hpp"
 #include "rt/cell/campaign/campaign_plan.hpp"
 #include "rt/cell/campaign/campaign_report.hpp"
 #include "rt/cell/config/kb_paths.hpp"
@@ -432,6 +433,7 @@ void register_console_commands(console::CommandRegistry& registry, CellControlle
   add_learning(registry, cell, jobs, session);
   add_motion(registry, cell, jobs, session);
   add_params(registry, cell, session);
+  add_record_commands(registry, cell, session);
 }
 
 }  // namespace rac::cell

@@ -5,6 +5,7 @@
 //   rac run                                      the daemon with its operator console
 //   rac compare A.json B.json [--plots DIR]      two reports of one campaign side by side
 //   rac plot REPORT.json [--out DIR]             the plots of a saved report
+//   rac replay RECORDING.csv                     a recording replayed and compared
 // Exit codes: 0 ok, 1 failure, 2 usage (cli/cli.hpp). Logs go to stderr, tables and data to
 // stdout.
 #include <spdlog/sinks/stdout_color_sinks.h>
@@ -16,6 +17,7 @@
 #include "rt/cell/app/campaign_command.hpp"
 #include "rt/cell/app/compare_command.hpp"
 #include "rt/cell/app/plot_command.hpp"
+#include "rt/cell/app/replay_command.hpp"
 #include "rt/cell/app/run_command.hpp"
 #include "rt/cell/doctor.hpp"
 
@@ -33,11 +35,14 @@ int main(int argc, char** argv) {
   compare.add_to(app);
   rac::cell::PlotCommand plot;
   plot.add_to(app);
+  rac::cell::ReplayCommand replay;
+  replay.add_to(app);
   RAC_CLI_PARSE(app, argc, argv);
   if (doctor->parsed()) return rac::cell::run_doctor(std::cout);
   if (campaign.parsed()) return campaign.run();
   if (run.parsed()) return run.run();
   if (compare.parsed()) return compare.run();
   if (plot.parsed()) return plot.run();
+  if (replay.parsed()) return replay.run();
   return rac::cli::kOk;
 }

@@ -13,6 +13,7 @@
 #include "io/jr3/mapping.hpp"
 #include "nnc/kb_file.hpp"
 #include "rt/cell/app/console_commands.hpp"
+#include "rt/cell/app/record_commands.hpp"
 #include "rt/cell/app/service_notifier.hpp"
 #include "rt/cell/campaign/simulated_cell.hpp"
 #include "rt/cell/config/learning_profile_file.hpp"
@@ -75,6 +76,20 @@ class RunningMarker {
   bool unclean_;
 };
 
+// --record DIR: on from the sampler's first cycle, so the recording holds the DSP's whole
+// history (what an exact replay needs). @throw RecordingError (DIR cannot be written)
+void start_recording(CellController& cell, const std::string& dir) {
+  const auto file = cell.recorder().start(dir);
+  std::cout << "rac: recording to " << file.string() << " (" << cell.recorder().status() << ")"
+            << std::endl;
+  if (cell.recorder().rate_hz() != 8000) {
+    std::cout << "rac: note: the sampler runs below 8 kHz here, so the recording misses DSP "
+                 "samples and a replay only approximates it ([sensor] sim_rate_hz = 8000 on the "
+                 "simulated clock records every one)"
+              << std::endl;
+  }
+}
+
 }  // namespace
 
 void RunCommand::add_to(CLI::App& app) {
@@ -91,6 +106,9 @@ void RunCommand::add_to(CLI::App& app) {
   sub_->add_option("--desk", desk_,
                    "serve the cell desk (browser view) on [ADDR:]PORT (127.0.0.1 when only a "
                    "port; 0: any free port)");
+  sub_->add_option("--record", record_dir_,
+                   "record the 8 kHz wrench stream from the first sampler cycle into DIR "
+                   "(format: io/jr3/csv_replay.hpp; replay: rac replay FILE)");
   sub_->add_option("--desk-token", desk_token_,
                    "token the desk page needs for insert/campaign/reset (and any non-loopback "
                    "bind)");
@@ -124,6 +142,7 @@ int RunCommand::run() {
                         out_dir_);
     ServiceNotifier systemd;
     cell.set_heartbeat([&systemd] { systemd.keep_alive(); });
+    if (!record_dir_.empty()) start_recording(cell, record_dir_);  // before the first cycle
     const RunningMarker running(std::filesystem::path(out_dir_) / "rac.running");
     cell.start();
     if (running.last_stop_was_unclean()) {
@@ -198,6 +217,8 @@ int RunCommand::run() {
     jobs.request_stop();
     server->stop();
     cell.stop();
+    if (cell.recorder().active())
+      std::cout << "rac: recorded " << recording_summary_text(cell.recorder().stop()) << std::endl;
     running.stopped_cleanly();
     return 0;
   } catch (const std::exception& e) {

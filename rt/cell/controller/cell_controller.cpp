@@ -263,7 +263,9 @@ void CellController::drain_loop() {
     while (const auto sample = sampler_.telemetry().try_pop()) {
       ++telemetry_samples_;
       if (auto* o = observer_.load(std::memory_order_acquire)) o->on_sample(*sample);
+      recorder_.record(*sample);
     }
+    recorder_.pass_done();
     if (heartbeat_ && telemetry_samples_ != drained_before) heartbeat_();
     while (auto e = link_events_.try_pop()) {
       if (e->kind != LinkEventKind::kClamped) log_event(event_text(*e));
@@ -271,6 +273,16 @@ void CellController::drain_loop() {
     log_safety_trips();
     std::this_thread::sleep_for(std::chrono::milliseconds(2));  // not RT: plain sleep
   }
+}
+
+RecordingSetup CellController::recording_setup() const {
+  RecordingSetup s{sampler_.config(), sampler_rate(config_.sensor, clock_),
+                   clock_.kind() == rt::ClockKind::kSim ? "sim" : "real", {}};
+  for (int i = 0; i < 6; ++i) {  // the DSP's raw ADC scale (whole lb / lb·in on the card)
+    s.default_full_scale[static_cast<std::size_t>(i)] =
+        links_.jr3.load(jr3::offset::kDefaultFullScale + static_cast<std::uint32_t>(i));
+  }
+  return s;
 }
 
 void CellController::log_safety_trips() {

@@ -45,6 +45,7 @@
 #include "rt/cell/controller/sampler_thread.hpp"
 #include "rt/cell/faults/inject_spec.hpp"
 #include "rt/cell/insertion/insertion_procedure.hpp"
+#include "rt/cell/recording/recorder.hpp"
 #include "rt/cell/safety/safety.hpp"
 #include "rt/cell/sampler/sampler.hpp"
 #include "rt/cell/sampler/steady_state_capture.hpp"
@@ -157,6 +158,8 @@ class CellController {
   const CellProfile& profile() const noexcept { return profile_; }
   const RtStatus& rt_status() const noexcept { return rt_; }
   AlterScheduler& alter() noexcept { return *alter_; }
+  /// The sampler stream's recorder (`rac run --record`, console `record`); the drain feeds it.
+  Recorder& recorder() noexcept { return recorder_; }
 
  private:
   void drain_loop();
@@ -232,6 +235,9 @@ class CellController {
   std::uint64_t telemetry_samples_ = 0;                // drain thread
   std::atomic<CellObserver*> observer_{nullptr};
   std::function<void()> heartbeat_;                    // drain thread (set before start)
+  [[nodiscard]] RecordingSetup recording_setup() const;
+  Recorder recorder_{[this] { return recording_setup(); },  // fed by the drain thread
+                     [this] { return sampler_.telemetry().drops(); }};
 };
 
 }  // namespace rac::cell

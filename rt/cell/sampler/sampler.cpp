@@ -60,6 +60,7 @@ std::uint32_t Sampler::read_sensor() noexcept {
     have_count1_ = true;
     last_count1_ = reading_.count1;
     sample_.count1 = reading_.count1;
+    sample_.raw = reading_.raw;
     still_count1_ = advanced ? 0 : still_count1_ + 1;
     if (advanced) flags |= sample_flag::kNewData;
   } else {

@@ -42,6 +42,10 @@ struct WrenchSample {
   std::array<double, 6> w{};  // host-compensated wrench: fx fy fz [lb], mx my mz [lb·in]
   std::uint16_t count1 = 0;   // DSP count1 of the reading
   std::uint32_t flags = 0;    // sample_flag bits
+  /// The DSP's raw ADC words (fx..mz) of the reading count1: its input, before decoupling,
+  /// offsets and filters. A recording keeps them (rt/cell/recording) because they are what
+  /// a replay must feed the DSP for the filtered `w` to come out the same, bit for bit.
+  std::array<std::int16_t, 6> raw{};
 
   [[nodiscard]] jr3::Wrench wrench() const noexcept {
     return Eigen::Map<const jr3::Wrench>(w.data());
