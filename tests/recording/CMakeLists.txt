@@ -7,3 +7,8 @@ rac_add_gtest(rac_test_recording_replay
   SOURCES test_record_replay.cpp
   LIBS rac_cell LABELS integration TIMEOUT 600)
 add_dependencies(rac_test_recording_replay cellsim jr3sim)
+# `rac run --record`, the console's `record` group and `rac replay`, as an operator uses them.
+rac_add_gtest(rac_test_recording_e2e
+  SOURCES test_record_e2e.cpp
+  LIBS rac_io_console LABELS integration TIMEOUT 600)
+add_dependencies(rac_test_recording_e2e rac cellsim jr3sim)

@@ -166,19 +166,28 @@ ReplayComparison replay_recording(const std::filesystem::path& file,
   result.exact_not_expected = exactness(rows, info);
   const std::vector<bool> tares = tare_starts(rows, info.setup.sampler.tare_samples);
   const std::size_t samples = jr3::CsvReplay(rows).samples();
+  // DSP samples per sampler cycle: 1 at 8 kHz; 8 for a 1 kHz recording (whose in-between DSP
+  // inputs jr3sim interpolates, so that replay only approximates).
+  const double ratio = 8000.0 / info.setup.rate_hz;
+  const auto ticks_per_row = static_cast<int>(std::lround(ratio));
+  if (ticks_per_row < 1 || std::abs(ratio - ticks_per_row) > 1e-9)
+    throw RecordingError(file.string() + ": rate_hz " + std::to_string(info.setup.rate_hz) +
+                         " does not divide the DSP's 8000 Hz");
 
   rt::SimClock clock = rt::SimClock::create(rt::unique_shm_name("replay-clock"));
   const std::string shm = rt::unique_shm_name("replay-jr3");
   Child child(jr3sim, {"--shm", shm, "--sim-clock", clock.name(), "--replay", file.string(),
-                       "--samples", std::to_string(samples)});
+                       "--samples", std::to_string(samples + 8)});  // + 8: the last row's ticks
   const jr3::MappedArea mapped = open_when_ready(shm, clock);
   Sampler sampler(mapped.area, info.setup.sampler);
   std::optional<std::uint16_t> count1_offset;
   for (std::size_t i = 0; i < rows.size(); ++i) {
-    // One tick: the DSP steps at the new instant, then the sampler reads it (as in cellsim).
-    clock.advance_to(clock.now() + kTick);
-    if (!clock.wait_until_quiescent(10 * rt::kNanosPerSecond))
-      throw RecordingError("replay: jr3sim stopped answering at row " + std::to_string(i));
+    // A tick at a time the DSP steps at the new instant; then the sampler reads (as in cellsim).
+    for (int k = 0; k < ticks_per_row; ++k) {
+      clock.advance_to(clock.now() + kTick);
+      if (!clock.wait_until_quiescent(10 * rt::kNanosPerSecond))
+        throw RecordingError("replay: jr3sim stopped answering at row " + std::to_string(i));
+    }
     if (tares[i]) {
       sampler.request_tare();
       ++result.tares;

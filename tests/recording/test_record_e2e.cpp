@@ -1,0 +1,201 @@
+// `rac run --record DIR`, the console's `record start|stop|status` and `rac replay` end to end:
+// the daemon (simulated cell, lock-step clock) as an operator runs it, over its real socket.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <chrono>
+#include <fstream>
+#include <regex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "io/console/client_connection.hpp"
+#include "io/console/console_error.hpp"
+#include "tests/support/temp_dir.hpp"
+
+extern char** environ;
+
+namespace {
+using rac::console::ClientConnection;
+using namespace std::chrono_literals;
+
+std::string read_text(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+// A program of ours with stdout+stderr into `log`; wait() gives its exit code.
+class Program {
+ public:
+  Program(const std::string& name, std::vector<std::string> args,
+          const std::filesystem::path& log) {
+    args.insert(args.begin(), (rac::test::bin_dir() / name).string());
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_adddup2(&actions, 1, 2);
+    if (posix_spawn(&pid_, argv[0], &actions, nullptr, argv.data(), environ) != 0) pid_ = -1;
+    posix_spawn_file_actions_destroy(&actions);
+  }
+  Program(const Program&) = delete;
+  Program& operator=(const Program&) = delete;
+  ~Program() {
+    if (pid_ <= 0) return;
+    ::kill(pid_, SIGKILL);
+    ::waitpid(pid_, nullptr, 0);
+  }
+  int wait() {
+    int st = 0;
+    ::waitpid(pid_, &st, 0);
+    pid_ = -1;
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  }
+  void terminate() const { ::kill(pid_, SIGTERM); }
+  [[nodiscard]] bool running() const { return pid_ > 0 && ::waitpid(pid_, nullptr, WNOHANG) == 0; }
+
+ private:
+  pid_t pid_ = -1;
+};
+
+// The source config with the sampler at 8 kHz on the simulated clock (one cycle per DSP
+// sample: what an exact replay needs).
+std::filesystem::path config_at_8khz(const rac::test::TempDir& dir) {
+  const auto to = dir / "config";
+  std::filesystem::copy(rac::test::source_dir() / "config", to,
+                        std::filesystem::copy_options::recursive);
+  const std::string toml = read_text(to / "rac.toml");
+  const std::string edited =
+      std::regex_replace(toml, std::regex("sim_rate_hz = [0-9]+"), "sim_rate_hz = 8000");
+  EXPECT_NE(edited, toml);
+  std::ofstream(to / "rac.toml") << edited;
+  return to;
+}
+
+std::vector<std::string> daemon_args(const rac::test::TempDir& dir,
+                                     const std::filesystem::path& config,
+                                     const std::filesystem::path& record) {
+  return {"run",
+          "--clock",
+          "sim",
+          "--socket",
+          (dir / "console.sock").string(),
+          "--config-dir",
+          config.string(),
+          "--out",
+          (dir / "out").string(),
+          "--record",
+          record.string()};
+}
+
+std::optional<ClientConnection> connect_when_ready(const std::filesystem::path& socket,
+                                                   const Program& daemon) {
+  for (int i = 0; i < 1200 && daemon.running(); ++i) {
+    try {
+      auto c = ClientConnection::connect_unix(socket);
+      (void)c.read_line();  // the greeting: "RAC rac console protocol 1; ..."
+      return c;
+    } catch (const rac::console::ConsoleError&) {
+      std::this_thread::sleep_for(50ms);
+    }
+  }
+  return std::nullopt;
+}
+
+std::string ask(ClientConnection& c, const std::string& line) {
+  EXPECT_TRUE(c.send_line(line));
+  return c.read_reply().value_or("(closed)");
+}
+
+std::string field(const std::string& text, const std::string& key) {
+  std::smatch m;
+  if (std::regex_search(text, m, std::regex(key + "=(\\S+)"))) return m[1];
+  return "";
+}
+
+TEST(RecordE2e, ADirectoryThatCannotBeWrittenStopsRacRunBeforeAnythingStarts) {
+  rac::test::TempDir dir;
+  std::ofstream(dir / "plain") << "not a directory";
+  Program rac("rac", daemon_args(dir, rac::test::source_dir() / "config", dir / "plain" / "rec"),
+              dir / "rac.log");
+  EXPECT_EQ(rac.wait(), 1);
+  const std::string log = read_text(dir / "rac.log");
+  EXPECT_NE(log.find("rac: recording directory " + (dir / "plain" / "rec").string()),
+            std::string::npos)
+      << log;
+  EXPECT_EQ(log.find("console on"), std::string::npos) << log;
+}
+
+TEST(RecordE2e, RacRunRecordsFromItsFirstCycleTheConsoleStopsAndStartsAndRacReplayIsExact) {
+  rac::test::TempDir dir;
+  const auto config = config_at_8khz(dir);
+  Program rac("rac", daemon_args(dir, config, dir / "rec"), dir / "rac.log");
+  auto c = connect_when_ready(dir / "console.sock", rac);
+  ASSERT_TRUE(c.has_value()) << read_text(dir / "rac.log");
+
+  const std::string on = ask(*c, "record status");
+  EXPECT_TRUE(on.starts_with("OK recording=on file=" + (dir / "rec").string())) << on;
+  EXPECT_EQ(field(on, "rate_hz"), "8000") << on;
+  EXPECT_TRUE(ask(*c, "record start").starts_with("ERR failed already recording")) << "twice";
+
+  EXPECT_TRUE(ask(*c, "set end_depth_mm 1").starts_with("OK"));
+  EXPECT_TRUE(ask(*c, "place 0.4 -0.3 0").starts_with("OK"));
+  EXPECT_TRUE(ask(*c, "insert").starts_with("OK"));
+  std::string result;
+  for (int i = 0; i < 1200 && !result.starts_with("OK insert "); ++i) {
+    std::this_thread::sleep_for(100ms);
+    result = ask(*c, "result");
+  }
+  EXPECT_NE(result.find("insert done"), std::string::npos) << result;
+
+  const std::string stopped = ask(*c, "record stop");
+  EXPECT_NE(stopped.find(" 0 dropped (seq 0.."), std::string::npos) << stopped;
+  const std::string file = stopped.substr(3, stopped.find(": ") - 3);
+  EXPECT_TRUE(std::filesystem::is_regular_file(file)) << stopped;
+  const std::string off = ask(*c, "record status");
+  EXPECT_TRUE(off.starts_with("OK recording=off last=" + file)) << off;
+  EXPECT_TRUE(ask(*c, "record stop").starts_with("ERR failed not recording"));
+
+  // A second recording, relative to the daemon's --out, left on at the daemon's stop: it is
+  // finished (renamed, with its trailer) on the way out and named in the log.
+  const std::string second = ask(*c, "record start later");
+  EXPECT_TRUE(second.starts_with("OK recording to " + (dir / "out" / "later").string())) << second;
+  rac.terminate();
+  EXPECT_EQ(rac.wait(), 0);
+  const std::string log = read_text(dir / "rac.log");
+  EXPECT_NE(log.find("rac: recorded " + (dir / "out" / "later").string()), std::string::npos)
+      << log;
+
+  // The first recording (from the sampler's first cycle) replays bit for bit.
+  Program replay("rac", {"replay", file}, dir / "replay.log");
+  EXPECT_EQ(replay.wait(), 0) << read_text(dir / "replay.log");
+  const std::string printed = read_text(dir / "replay.log");
+  std::cout << printed;
+  EXPECT_NE(printed.find("replay: EXACT"), std::string::npos) << printed;
+
+  // A recording that did not start at the first cycle says why it cannot be exact.
+  std::filesystem::path later;
+  for (const auto& e : std::filesystem::directory_iterator(dir / "out" / "later")) later = e.path();
+  Program partial("rac", {"replay", later.string()}, dir / "partial.log");
+  EXPECT_EQ(partial.wait(), 1);
+  EXPECT_NE(read_text(dir / "partial.log").find("not exact by construction: the recording starts"),
+            std::string::npos)
+      << read_text(dir / "partial.log");
+}
+
+TEST(RecordE2e, RacReplayRefusesAFileThatIsNotARecordingNamingWhy) {
+  rac::test::TempDir dir;
+  std::ofstream(dir / "old.csv") << "t,fx,fy,fz,mx,my,mz\n0,1,2,3,4,5,6\n";
+  Program replay("rac", {"replay", (dir / "old.csv").string()}, dir / "replay.log");
+  EXPECT_EQ(replay.wait(), 2);
+  EXPECT_NE(read_text(dir / "replay.log").find("metadata line"), std::string::npos)
+      << read_text(dir / "replay.log");
+}
+
+}  // namespace
