@@ -69,10 +69,16 @@ jr3::MappedArea open_when_ready(const std::string& name, const rt::SimClock& clo
   throw RecordingError("replay: jr3sim did not create " + name + " and join the clock in 10 s");
 }
 
+std::string hz(double rate) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", rate);
+  return buf;
+}
+
 // Why a recording cannot replay exactly, or "" (see the header).
 std::string exactness(const std::vector<jr3::TimedWrench>& rows, const RecordingInfo& info) {
   if (info.setup.rate_hz != 8000)
-    return "recorded at " + std::to_string(info.setup.rate_hz) +
+    return "recorded at " + hz(info.setup.rate_hz) +
            " Hz: the DSP samples between rows were not recorded (record at 8000 Hz: [sensor] "
            "sim_rate_hz = 8000 on the simulated clock)";
   if (*rows.front().seq != 0 || *rows.front().count1 != 1)
@@ -171,7 +177,7 @@ ReplayComparison replay_recording(const std::filesystem::path& file,
   const double ratio = 8000.0 / info.setup.rate_hz;
   const auto ticks_per_row = static_cast<int>(std::lround(ratio));
   if (ticks_per_row < 1 || std::abs(ratio - ticks_per_row) > 1e-9)
-    throw RecordingError(file.string() + ": rate_hz " + std::to_string(info.setup.rate_hz) +
+    throw RecordingError(file.string() + ": rate_hz " + hz(info.setup.rate_hz) +
                          " does not divide the DSP's 8000 Hz");
 
   rt::SimClock clock = rt::SimClock::create(rt::unique_shm_name("replay-clock"));
@@ -183,7 +189,9 @@ ReplayComparison replay_recording(const std::filesystem::path& file,
   std::optional<std::uint16_t> count1_offset;
   for (std::size_t i = 0; i < rows.size(); ++i) {
     // A tick at a time the DSP steps at the new instant; then the sampler reads (as in cellsim).
-    for (int k = 0; k < ticks_per_row; ++k) {
+    // The first row after one tick, then one every ticks_per_row: the sampler then reads each
+    // row's own DSP sample (at 8 kHz every tick; below it the samples between are interpolated).
+    for (int k = 0; k < (i == 0 ? 1 : ticks_per_row); ++k) {
       clock.advance_to(clock.now() + kTick);
       if (!clock.wait_until_quiescent(10 * rt::kNanosPerSecond))
         throw RecordingError("replay: jr3sim stopped answering at row " + std::to_string(i));
