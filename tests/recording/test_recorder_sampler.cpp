@@ -129,8 +129,14 @@ TEST(RecorderSampler, StartAndStopRefuseWhatCannotBeDone) {
   Recorder rec([&] { return setup_of(b.sampler); }, [&] { return b.sampler.telemetry().drops(); });
   EXPECT_THROW((void)rec.stop(), RecordingError);
   (void)rec.start(dir / "rec");
-  EXPECT_THROW((void)rec.start(dir / "rec2"), RecordingError);
+  EXPECT_THROW((void)rec.start(dir / "rec"), RecordingError);
   (void)rec.stop();
+  int files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir / "rec")) {
+    EXPECT_EQ(e.path().extension(), ".csv") << "the refused start left " << e.path();
+    ++files;
+  }
+  EXPECT_EQ(files, 1);
   std::ofstream(dir / "file") << "x";
   try {
     (void)rec.start(dir / "file");

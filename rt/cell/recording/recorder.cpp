@@ -23,14 +23,15 @@ Recorder::~Recorder() {
 
 std::filesystem::path Recorder::start(const std::filesystem::path& dir) {
   const RecordingSetup setup = setup_();
-  auto file = std::make_unique<RecordingFile>(dir, setup);  // throws before anything changes
+  // Held while the file is created (a few syscalls; the drain waits, the sampler never takes
+  // it), so a refused second start leaves no empty .part behind.
   std::lock_guard lock(mutex_);
   if (file_) {
     throw RecordingError("already recording to " + file_->final_path().string() +
                          " ('record stop' first)");
   }
-  const std::filesystem::path path = file->final_path();
-  file_ = std::move(file);
+  file_ = std::make_unique<RecordingFile>(dir, setup);  // throws before anything changes
+  const std::filesystem::path path = file_->final_path();
   rate_hz_ = setup.rate_hz;
   ring_drops_at_start_ = ring_drops_();
   error_.clear();
