@@ -58,6 +58,11 @@ class Program {
     return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
   }
   void terminate() const { ::kill(pid_, SIGTERM); }
+  /// SIGKILL, as a crash or the OOM killer would, and reaped.
+  void kill() {
+    ::kill(pid_, SIGKILL);
+    (void)wait();
+  }
   [[nodiscard]] bool running() const { return pid_ > 0 && ::waitpid(pid_, nullptr, WNOHANG) == 0; }
 
  private:
@@ -117,6 +122,11 @@ std::string field(const std::string& text, const std::string& key) {
   std::smatch m;
   if (std::regex_search(text, m, std::regex(key + "=(\\S+)"))) return m[1];
   return "";
+}
+
+std::uint64_t rows_in(const std::string& status) {
+  const std::string rows = field(status, "rows");
+  return rows.empty() ? 0 : std::stoull(rows);
 }
 
 TEST(RecordE2e, ADirectoryThatCannotBeWrittenStopsRacRunBeforeAnythingStarts) {
@@ -187,6 +197,46 @@ TEST(RecordE2e, RacRunRecordsFromItsFirstCycleTheConsoleStopsAndStartsAndRacRepl
   EXPECT_NE(read_text(dir / "partial.log").find("not exact by construction: the recording starts"),
             std::string::npos)
       << read_text(dir / "partial.log");
+}
+
+// What a crash leaves: the hidden .part file, every row written so far and no trailer; it
+// still reads (and, recorded from the first cycle at 8 kHz, still replays bit for bit).
+TEST(RecordE2e, AKilledDaemonLeavesAPartFileWhoseRowsStillReplay) {
+  rac::test::TempDir dir;
+  const auto config = config_at_8khz(dir);
+  Program rac("rac", daemon_args(dir, config, dir / "rec"), dir / "rac.log");
+  auto c = connect_when_ready(dir / "console.sock", rac);
+  ASSERT_TRUE(c.has_value()) << read_text(dir / "rac.log");
+  EXPECT_TRUE(ask(*c, "bias").starts_with("OK"));  // something happens: a tare
+  std::string status;
+  for (int i = 0; i < 600; ++i) {
+    status = ask(*c, "record status");
+    if (rows_in(status) > 20000) break;
+    std::this_thread::sleep_for(50ms);
+  }
+  ASSERT_GT(rows_in(status), 20000u) << status;
+  c.reset();
+  rac.kill();
+  std::filesystem::path part;
+  int finished = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir / "rec")) {
+    if (e.path().extension() == ".part") part = e.path();
+    if (e.path().extension() == ".csv") ++finished;
+  }
+  EXPECT_EQ(finished, 0) << "a killed recording must not look finished";
+  ASSERT_FALSE(part.empty()) << "no .part file in " << (dir / "rec");
+  // A kill in the middle of a write() may tear the last row; the documented recovery is to
+  // drop that line (recording_file.hpp). Whole rows are never torn.
+  const std::string text = read_text(part);
+  ASSERT_FALSE(text.empty());
+  if (text.back() != '\n') {
+    std::filesystem::resize_file(part, text.rfind('\n') + 1);
+    std::cout << "the kill tore the last row; dropped it\n";
+  }
+  Program replay("rac", {"replay", part.string()}, dir / "replay.log");
+  EXPECT_EQ(replay.wait(), 0) << read_text(dir / "replay.log");
+  EXPECT_NE(read_text(dir / "replay.log").find("replay: EXACT"), std::string::npos)
+      << read_text(dir / "replay.log");
 }
 
 TEST(RecordE2e, RacReplayRefusesAFileThatIsNotARecordingNamingWhy) {
