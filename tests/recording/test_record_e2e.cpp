@@ -171,6 +171,11 @@ TEST(RecordE2e, RacRunRecordsFromItsFirstCycleTheConsoleStopsAndStartsAndRacRepl
   const std::string off = ask(*c, "record status");
   EXPECT_TRUE(off.starts_with("OK recording=off last=" + file)) << off;
   EXPECT_TRUE(ask(*c, "record stop").starts_with("ERR failed not recording"));
+  std::ofstream(dir / "plain") << "not a directory";
+  const std::string refused = ask(*c, "record start " + (dir / "plain" / "rec").string());
+  EXPECT_TRUE(
+      refused.starts_with("ERR failed recording directory " + (dir / "plain" / "rec").string()))
+      << refused;
 
   // A second recording, relative to the daemon's --out, left on at the daemon's stop: it is
   // finished (renamed, with its trailer) on the way out and named in the log.
