@@ -104,6 +104,10 @@ TEST(StrictConfig, ValuesThatMakeTheCellUselessAreRefusedAtLoadNamingTheKey) {
   EXPECT_NE(rac_config_error(dir, "[sensor]\nfilter = \"3\"\n")
                 .find("sensor.filter: must be a whole number, got string \"3\""),
             std::string::npos);
+  EXPECT_NE(rac_config_error(dir, "[alter]\nsimulator_wire = \"tcp\"\n")
+                .find("alter.simulator_wire: must be \"socket\" or \"pty\""),
+            std::string::npos);
+  EXPECT_EQ(rac_config_error(dir, "[alter]\nsimulator_wire = \"pty\"\n"), "accepted");
   EXPECT_EQ(rac_config_error(dir, "[nnc]\nekb_file = \"mine.kb\"\n"), "accepted");
 }
 

@@ -22,6 +22,7 @@ SimulatedCell::SimulatedCell(const SimulatedCellOptions& o, const RacConfig& con
                                 "--clock",      o.clock,
                                 "--baud",       std::to_string(config.alter.baud),
                                 "--period-ms",  std::to_string(config.alter.period_ms),
+                                "--wire",       config.alter.simulator_wire,
                                 "--jr3-shm",    rt::unique_shm_name("jr3")};
   if (o.clock == "sim") {
     args.push_back("--clock-shm");

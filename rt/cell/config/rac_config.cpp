@@ -52,6 +52,10 @@ void read_alter(TomlReader r, AlterConfig& c) {
   // times out. The floor is a quarter of the BRIEF's smallest step (0.4 mm, 0.2 deg).
   r.number("max_linear_mm", c.max_linear_mm, 0.1, 5);
   r.number("max_angular_deg", c.max_angular_deg, 0.05, 5);
+  r.text("simulator_wire", c.simulator_wire);
+  if (c.simulator_wire != "socket" && c.simulator_wire != "pty") {
+    r.fail("simulator_wire", "must be \"socket\" or \"pty\", not \"" + c.simulator_wire + "\"");
+  }
   r.reject_unknown_keys();
 }
 

@@ -43,6 +43,9 @@ struct AlterConfig {
   double near_miss_fraction = 0.5;
   double max_linear_mm = 1.0;  // per-cycle clamp
   double max_angular_deg = 1.0;
+  // The lines to a simulated cell: "socket" cables, or "pty" pairs, whose delivery a loaded
+  // machine delays in a kernel worker (io/val/serial_line.hpp). Not used with real hardware.
+  std::string simulator_wire = "socket";
 };
 
 struct SupervisorConfig {
