@@ -24,3 +24,9 @@ rac_add_gtest(rac_test_app_service
   SOURCES test_service_e2e.cpp
   LABELS "integration" TIMEOUT 400)
 add_dependencies(rac_test_app_service rac cellsim)
+
+# The console's one-word queries and wrench reply as pure functions (rt/cell/app/console_queries).
+rac_add_gtest(rac_test_console_queries
+  SOURCES test_console_queries.cpp ${PROJECT_SOURCE_DIR}/rt/cell/app/console_queries.cpp
+  LIBS rac_cell rac_io_console
+  LABELS unit)

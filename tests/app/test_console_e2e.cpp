@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <memory>
@@ -344,6 +345,42 @@ TEST_F(ConsoleEndToEnd, SavesTheKnowledgeBaseToAFileThatLoadsAgain) {
   EXPECT_TRUE(reply("kb load missing.csv").starts_with("ERR bad-arguments kb load: no file "));
 }
 
+TEST_F(ConsoleEndToEnd, AnswersOneWordStateQueriesAndThePresentWrench) {
+  EXPECT_EQ(reply("robotmode"), "OK IDLE");
+  EXPECT_EQ(reply("safetystatus"), "OK NORMAL");
+  const std::regex lb(
+      "OK fx=(-?[0-9]+\\.[0-9]{3}) fy=\\S+ fz=\\S+ mx=\\S+ my=\\S+ mz=\\S+ force_unit=lb "
+      "moment_unit=lb_in flags=0x[0-9a-f]+ seq=([0-9]+) t=\\S+ flag_words=.+");
+  const std::string first = reply("wrench");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_match(first, m, lb)) << first;
+  EXPECT_LT(std::abs(std::stod(m[1].str())), 15.0) << first;  // free space, under the limit
+  EXPECT_GT(std::stoull(m[2].str()), 0u) << first;  // a real sample, not the empty initial one
+  const std::string si = reply("wrench si");
+  EXPECT_TRUE(std::regex_match(
+      si, std::regex("OK fx=\\S+ fy=\\S+ fz=\\S+ mx=\\S+ my=\\S+ mz=\\S+ force_unit=N "
+                     "moment_unit=N_m flags=.*")))
+      << si;
+  EXPECT_TRUE(reply("wrench kg").starts_with("ERR bad-arguments ")) << "units are lb or si";
+
+  EXPECT_EQ(reply("stop"), "OK holding after the present step");
+  EXPECT_EQ(reply("safetystatus"), "OK OPERATOR_STOP");
+  EXPECT_EQ(reply("estop"), "OK safe state");
+  EXPECT_EQ(reply("safetystatus"), "OK EMERGENCY_STOP");  // the most severe of the two
+  EXPECT_EQ(reply("robotmode"), "OK IDLE");
+}
+
+TEST_F(ConsoleEndToEnd, StatusAndGetLearningReadOneField) {
+  EXPECT_EQ(field(status(), "learning"), "ON");
+  for (const std::string state : {"OFF", "START", "STOP", "ON"}) {
+    std::string lower = state;
+    for (auto& ch : lower) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    EXPECT_EQ(reply("learn " + lower), "OK learning " + state + " from the next insertion");
+    EXPECT_EQ(reply("get learning"), "OK learning " + state);
+    EXPECT_EQ(field(status(), "learning"), state);
+  }
+}
+
 TEST_F(ConsoleEndToEnd, EStopRefusesMotionUntilReset) {
   EXPECT_EQ(reply("estop"), "OK safe state");
   const std::string held = status();
@@ -440,6 +477,7 @@ TEST_F(ConsoleEndToEnd, ServesTwoClientsAtOnceAndQuitClosesOnlyOne) {
   // While A's insertion runs, B is served at once and sees it.
   const std::string during = ask(b, "status");
   EXPECT_EQ(field(during, "job"), "insert") << during;
+  EXPECT_EQ(ask(b, "robotmode"), "OK RUNNING");
   EXPECT_EQ(ask(b, "insert"), "ERR busy insert is running");
   EXPECT_EQ(ask(b, "campaign circular-chamfered 1"), "ERR busy insert is running");
   EXPECT_EQ(ask(b, "kb save x.csv"), "ERR busy insert is running");

@@ -6,6 +6,7 @@
 #include <set>
 
 #include "nnc/motion.hpp"
+#include "rt/cell/app/console_queries.hpp"
 #include "rt/cell/campaign/campaign_plan.hpp"
 #include "rt/cell/campaign/campaign_report.hpp"
 #include "rt/cell/config/kb_paths.hpp"
@@ -255,13 +256,10 @@ void add_learning(console::CommandRegistry& reg, CellController& cell, console::
            1,
            "learning state for the next insertion: on, off (PKB only), start (drop the EKB), stop",
            [&](const CommandCall& c) {
-             std::string state = c.args[0];
-             for (auto& ch : state) {
-               ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
-             }
-             std::lock_guard lock(s.mutex);
-             s.learning = state;
-             return ok("learning " + state + " from the next insertion");
+             // One parser (nnc's) and one field (the cell's): `get learning` and `status` read it.
+             cell.set_learning(*nnc::parse_learning_state(c.args[0]));
+             return ok("learning " + std::string(nnc::to_string(cell.learning())) +
+                       " from the next insertion");
            }});
   reg.add({"teach",
            {{"motion", console::one_of({"X+", "X-", "Y+", "Y-", "Z+", "Z-", "Rx+", "Rx-", "Ry+",
@@ -359,7 +357,7 @@ void add_motion(console::CommandRegistry& reg, CellController& cell, console::Jo
       std::lock_guard lock(s.mutex);
       plan.parts = s.parts;
       plan.offset = s.offset;
-      plan.learning = s.learning;
+      plan.learning = std::string(nnc::to_string(cell.learning()));
       index = s.insertions + 1;
     }
     Reply reply = console::start_job(jobs, "insert", [&cell, plan, index](std::stop_token) {
@@ -400,7 +398,7 @@ void add_params(console::CommandRegistry& reg, CellController& cell, ConsoleSess
        [&](const CommandCall& c) {
          std::lock_guard lock(s.mutex);
          const auto& p = c.args[0];
-         if (p == "learning") return ok("learning " + s.learning);
+         if (p == "learning") return ok("learning " + std::string(nnc::to_string(cell.learning())));
          if (p == "parts") return ok("parts " + s.parts);
          if (p == "offset") {
            char buf[96];
@@ -428,6 +426,7 @@ void add_params(console::CommandRegistry& reg, CellController& cell, ConsoleSess
 void register_console_commands(console::CommandRegistry& registry, CellController& cell,
                                console::JobRunner& jobs, ConsoleSession& session) {
   add_status(registry, cell, jobs, session);
+  register_query_commands(registry, cell, jobs, session.units);
   add_safety(registry, cell, jobs);
   add_learning(registry, cell, jobs, session);
   add_motion(registry, cell, jobs, session);

@@ -13,6 +13,7 @@
 
 #include "io/console/command_registry.hpp"
 #include "io/console/job_runner.hpp"
+#include "rt/cell/campaign/display_units.hpp"
 #include "rt/cell/controller/cell_controller.hpp"
 
 namespace rac::cell {
@@ -23,13 +24,13 @@ struct ConsoleSession {
   std::mutex mutex;
   std::string parts = "circular-chamfered";
   std::array<double, 3> offset{};  // last `place`
-  std::string learning = "ON";     // `learn on|off|start|stop`: applies to the next insertion
   int insertions = 0;              // insertions run so far
   int campaigns = 0;               // campaigns started so far (names their report folders)
   std::string last_job = "none";   // the last finished job's outcome, for `result`
   std::filesystem::path config_dir;
   std::filesystem::path out_dir;  // campaign reports go to out_dir/campaign-NNN-NAME/
   std::filesystem::path kb_dir;   // `kb load|save FILE` stay inside it (the telemetry dir)
+  DisplayUnits units = DisplayUnits::kImperial;  // `rac run --units`: set before the server starts
 
   /// The JobRunner's publish hook calls this with every job's end ("done ..." / "failed ...").
   void record_job(std::string_view topic, std::string_view outcome);

@@ -88,6 +88,9 @@ void RunCommand::add_to(CLI::App& app) {
   sub_->add_option("--out", out_dir_,
                    "output directory (EKB, logs, console campaigns' reports; default: "
                    "telemetry.dir of rac.toml, then /daemon)");
+  sub_->add_option("--units", units_, "console display units: lb (lb, lb in) or si (N, N m)")
+      ->check(CLI::IsMember({"lb", "si"}))
+      ->capture_default_str();
   sub_->add_option("--desk", desk_,
                    "serve the cell desk (browser view) on [ADDR:]PORT (127.0.0.1 when only a "
                    "port; 0: any free port)");
@@ -152,6 +155,7 @@ int RunCommand::run() {
     session.config_dir = config_dir;
     session.out_dir = out_dir_;
     session.kb_dir = out_dir_;  // where the EKB is saved: the console's KB directory
+    session.units = parse_units(units_);
     console::JobRunner jobs([&server, &session](std::string_view topic, std::string_view text) {
       session.record_job(topic, text);
       if (server) server->publish_event(topic, text);

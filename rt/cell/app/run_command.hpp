@@ -25,6 +25,7 @@ class RunCommand {
   std::string out_dir_;  // "": [telemetry] dir of rac.toml, then /daemon
   std::string desk_;        // --desk [ADDR:]PORT ("" = [desk] listen in rac.toml)
   std::string desk_token_;  // --desk-token ("" = [desk] token)
+  std::string units_ = "lb";  // --units: the console's display units (wrench)
 };
 
 }  // namespace rac::cell

@@ -252,6 +252,11 @@ void CellController::log_event(const std::string& line) {
   if (auto* o = observer_.load(std::memory_order_acquire)) o->on_event(line);
 }
 
+WrenchSample CellController::latest_wrench() const {
+  std::lock_guard lock(wrench_mutex_);
+  return latest_drained_;
+}
+
 std::vector<std::string> CellController::faults() const {
   std::lock_guard lock(events_mutex_);
   return events_;
@@ -260,9 +265,15 @@ std::vector<std::string> CellController::faults() const {
 void CellController::drain_loop() {
   while (!drain_stop_.load(std::memory_order_acquire)) {
     const std::uint64_t drained_before = telemetry_samples_;
+    std::optional<WrenchSample> newest;
     while (const auto sample = sampler_.telemetry().try_pop()) {
       ++telemetry_samples_;
       if (auto* o = observer_.load(std::memory_order_acquire)) o->on_sample(*sample);
+      newest = *sample;
+    }
+    if (newest) {
+      std::lock_guard lock(wrench_mutex_);
+      latest_drained_ = *newest;
     }
     if (heartbeat_ && telemetry_samples_ != drained_before) heartbeat_();
     while (auto e = link_events_.try_pop()) {
@@ -720,7 +731,8 @@ void CellController::fill_figures(CampaignReport& report) {
 
 std::string CellController::status_line() const {
   std::lock_guard lock(status_mutex_);
-  return status_ + " safety=" + safety_.describe_active() +
+  return status_ + " learning=" + std::string(nnc::to_string(learning())) +
+         " safety=" + safety_.describe_active() +
          " alter_cycles=" + std::to_string(alter_->cycles_answered()) +
          " repeated=" + std::to_string(alter_->repeated()) +
          " aborts=" + std::to_string(alter_->aborted()) + " " + threads_line();
@@ -753,13 +765,12 @@ void CellController::refresh_status() {
   char buf[400];
   const auto& s = nnc_->stats();
   std::snprintf(buf, sizeof buf,
-                "clock=%s profile=%s kb=%zu learnt=%zu learning=%s insertion=%u step=%u "
+                "clock=%s profile=%s kb=%zu learnt=%zu insertion=%u step=%u "
                 "new_patterns=%u sched_fifo=%s mlockall=%s rt_fallback=%s",
                 std::string(rt::to_string(clock_.kind())).c_str(), profile_.name.c_str(),
-                nnc_->knowledge_base().size(), nnc_->knowledge_base().learnt_size(),
-                std::string(nnc::to_string(nnc_->state())).c_str(), s.insertion, s.steps,
-                s.new_patterns, rt_.sched_fifo() ? "yes" : "no", rt_.mlockall ? "yes" : "no",
-                rt::rt_fallback_active() ? "yes" : "no");
+                nnc_->knowledge_base().size(), nnc_->knowledge_base().learnt_size(), s.insertion,
+                s.steps, s.new_patterns, rt_.sched_fifo() ? "yes" : "no",
+                rt_.mlockall ? "yes" : "no", rt::rt_fallback_active() ? "yes" : "no");
   std::lock_guard lock(status_mutex_);
   status_ = buf;
 }

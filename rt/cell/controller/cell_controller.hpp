@@ -115,6 +115,10 @@ class CellController {
   /// applies from the next insertion. set_param returns "" or the reason it refused.
   [[nodiscard]] std::string get_param(const std::string& name) const;
   [[nodiscard]] std::string set_param(const std::string& name, double value);
+  /// The learning state the next console insertion runs in (`learn`, `get learning` and the
+  /// status line's learning= all read this one field). Any thread.
+  [[nodiscard]] nnc::LearningState learning() const noexcept { return learning_.load(); }
+  void set_learning(nnc::LearningState state) noexcept { learning_.store(state); }
   /// Runs a supervisor (VAL monitor) command and returns its reply.
   val::SupervisorReply supervisor(const std::string& command);
 
@@ -142,6 +146,9 @@ class CellController {
   /// What each thread got (CPU, policy, priority; rt/core/thread_placement.hpp), rac's own and
   /// the simulator's: "rac=name:cpu0/0:fifo80,... sim=cellsim-jr3:cpu0/0:fifo79,...". Any thread.
   [[nodiscard]] std::string threads_line() const;
+  /// The newest sample the drain thread has taken from the telemetry ring (any thread; a copy
+  /// under a lock, refreshed every drain pass of ~2 ms): the console's `wrench`.
+  [[nodiscard]] WrenchSample latest_wrench() const;
   /// The event log (safety trips and link events), oldest first.
   [[nodiscard]] std::vector<std::string> faults() const;
   /// Called (on the drain thread) for every new event line: the console's EVENT broadcast.
@@ -216,6 +223,7 @@ class CellController {
   std::atomic<bool> insertions_run_{false};     // an insertion (and its bias) has run
   mutable std::mutex params_mutex_;
   InsertionConfig pending_insertion_;  // set_param writes, insert() copies at its start
+  std::atomic<nnc::LearningState> learning_{nnc::LearningState::kOn};
   mutable std::mutex status_mutex_;
   std::string status_;  // snapshot for status_line()
 
@@ -230,6 +238,8 @@ class CellController {
   std::uint64_t sensor_faults_seen_ = 0;               // of them, attributed to a trip
   std::string last_sensor_fault_;                      // the last one's command
   std::uint64_t telemetry_samples_ = 0;                // drain thread
+  mutable std::mutex wrench_mutex_;                    // the drain thread writes, readers copy
+  WrenchSample latest_drained_{};
   std::atomic<CellObserver*> observer_{nullptr};
   std::function<void()> heartbeat_;                    // drain thread (set before start)
 };
