@@ -234,6 +234,7 @@ std::string quote_word(std::string_view word) {
 
 ServerLineKind classify_server_line(std::string_view line) noexcept {
   if (line == "OK" || starts_with_word(line, "OK")) return ServerLineKind::kOk;
+  if (line == "OK-" || starts_with_word(line, "OK-")) return ServerLineKind::kContinuation;
   if (starts_with_word(line, "ERR")) return ServerLineKind::kErr;
   if (starts_with_word(line, "EVENT")) return ServerLineKind::kEvent;
   if (starts_with_word(line, "RAC")) return ServerLineKind::kBanner;

@@ -130,7 +130,8 @@ struct Tokens {
 [[nodiscard]] std::string quote_word(std::string_view word);
 
 /// What a line received from a server is, judged by its first word.
-enum class ServerLineKind : std::uint8_t { kOk, kErr, kEvent, kBanner, kOther };
+/// kContinuation: "OK- <text>", a line of a multi-line reply that more lines follow.
+enum class ServerLineKind : std::uint8_t { kOk, kErr, kEvent, kBanner, kContinuation, kOther };
 [[nodiscard]] ServerLineKind classify_server_line(std::string_view line) noexcept;
 
 }  // namespace rac::console

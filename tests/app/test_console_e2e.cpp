@@ -271,8 +271,11 @@ TEST_F(ConsoleEndToEnd, PlacesThePegAndRunsOneInsertionAsAJob) {
   EXPECT_EQ(field(idle, "safety"), "none") << idle;
 
   const std::string event = next_event(watcher, "insert");
-  EXPECT_TRUE(event.starts_with("EVENT insert done insertion 1 result=")) << event;
   const std::string result = field(event, "result");
+  // A job's end says done when the insertion succeeded, failed when it did not.
+  EXPECT_TRUE(event.starts_with(result == "ok" ? "EVENT insert done insertion 1 result="
+                                               : "EVENT insert failed insertion 1 result="))
+      << event;
   EXPECT_TRUE(kResults.count(result)) << event;
   EXPECT_GT(number_after(event, "motions"), 10) << event;  // it descended to the part at least
   EXPECT_GT(std::stod(field(event, "depth_mm")), 0.0) << event;
@@ -288,6 +291,8 @@ TEST_F(ConsoleEndToEnd, DrivesTheFirstInsertionsOfACampaignAndWritesItsReport) {
 
   // Short insertions keep the test fast: the step limit applies to the campaign's insertions.
   EXPECT_EQ(reply("set max_steps 20"), "OK max_steps 20");
+  auto watcher = connect();  // per-insertion and progress events, as a live view would take them
+  EXPECT_EQ(ask(watcher, "subscribe insertion progress"), "OK subscribed to insertion progress");
   const auto run = console("campaign circular-chamfered 2\n", "--wait-event campaign");
   ASSERT_EQ(run.exit_code, 0) << run.text() << daemon_->log();
   ASSERT_EQ(run.lines.size(), 2u) << run.text();
@@ -327,6 +332,72 @@ TEST_F(ConsoleEndToEnd, DrivesTheFirstInsertionsOfACampaignAndWritesItsReport) {
   EXPECT_EQ(j["summary"]["groups"][0]["insertions"], 2);
   EXPECT_TRUE(std::filesystem::exists(report_file.parent_path() / "traces" / "insertion-002.csv"));
   EXPECT_EQ(field(status(), "job"), "none");
+
+  // Each insertion's event, then the campaign's progress, in order; the same results as the
+  // report's.
+  int ok_so_far = 0;
+  for (int k = 1; k <= 2; ++k) {
+    const std::string ins = watcher.read_line().value_or("(closed)");
+    ASSERT_TRUE(ins.starts_with("EVENT insertion job=campaign campaign=circular-chamfered "))
+        << ins;
+    EXPECT_EQ(field(ins, "index"), std::to_string(k)) << ins;
+    EXPECT_EQ(field(ins, "of"), "2") << ins;
+    EXPECT_EQ(field(ins, "ran"), "yes") << ins;
+    const auto& in_report = j["insertions"][k - 1];
+    EXPECT_EQ(field(ins, "result"), in_report["result"].get<std::string>()) << ins;
+    EXPECT_EQ(field(ins, "motions"), std::to_string(in_report["total_motions"].get<int>())) << ins;
+    ok_so_far += field(ins, "result") == "ok";
+    const std::string progress = watcher.read_line().value_or("(closed)");
+    EXPECT_EQ(progress, "EVENT progress job=campaign campaign=circular-chamfered done=" +
+                            std::to_string(k) + " of=2 ok=" + std::to_string(ok_so_far) +
+                            " failed=" + std::to_string(k - ok_so_far));
+  }
+}
+
+TEST_F(ConsoleEndToEnd, BackToBackJobsQueueAndAFailedJobExitsNonZero) {
+  // Two steps cannot reach the hole: each insertion ends at the step limit, a failed job.
+  EXPECT_EQ(reply("set max_steps 2"), "OK max_steps 2");
+  const auto run = console("insert\ninsert\n", "--wait-event insert");
+  EXPECT_EQ(run.exit_code, 1) << run.text();
+  ASSERT_GE(run.lines.size(), 4u) << run.text();
+  EXPECT_EQ(run.lines[0], "OK started insert");
+  EXPECT_TRUE(std::regex_match(
+      run.lines[1],
+      std::regex("OK (started insert|queued insert \\(1 ahead; insert is running\\))")))
+      << run.text();
+  int failed = 0;
+  for (const auto& line : run.lines) {
+    if (line.starts_with("EVENT insert failed insertion ")) {
+      EXPECT_EQ(field(line, "result"), "timeout") << line;
+      ++failed;
+    }
+  }
+  EXPECT_EQ(failed, 2) << "it waited for both queued jobs: " << run.text();
+
+  // A job that succeeds exits 0.
+  const auto bias = console("bias\n", "--wait-event bias");
+  EXPECT_EQ(bias.exit_code, 0) << bias.text();
+  EXPECT_EQ(bias.lines.back(), "EVENT bias done biased") << bias.text();
+  // A refused command starts nothing to wait for: no hang, exit 1.
+  const auto refused = console("campaign no-such-campaign\n", "--wait-event campaign");
+  EXPECT_EQ(refused.exit_code, 1) << refused.text();
+
+  // The queue is bounded; a client that asks not to wait is refused at once.
+  auto a = connect();
+  EXPECT_EQ(ask(a, "set max_steps 200"), "OK max_steps 200");
+  EXPECT_EQ(ask(a, "insert"), "OK started insert");
+  for (int k = 1; k <= 8; ++k) {
+    EXPECT_TRUE(ask(a, "bias").starts_with("OK queued bias (" + std::to_string(k) + " ahead"));
+  }
+  EXPECT_EQ(ask(a, "bias"), "ERR busy insert is running and 8 jobs wait (the queue's limit)");
+  EXPECT_EQ(ask(a, "jobs show"),
+            "OK running=insert waiting=8 limit=8 bias bias bias bias bias bias bias bias");
+  EXPECT_EQ(ask(a, "subscribe bias"), "OK subscribed to bias");
+  EXPECT_EQ(ask(a, "jobs cancel"), "OK cancelled 8 waiting job(s)");
+  EXPECT_EQ(next_event(a, "bias"), "EVENT bias cancelled by 'jobs cancel'");
+  EXPECT_EQ(ask(a, "jobs queue off"), "OK jobs queue off: a job while another runs gets ERR busy");
+  EXPECT_EQ(ask(a, "bias"), "ERR busy insert is running");
+  EXPECT_EQ(ask(a, "stop"), "OK holding after the present step");
 }
 
 TEST_F(ConsoleEndToEnd, SavesTheKnowledgeBaseToAFileThatLoadsAgain) {
@@ -383,13 +454,13 @@ TEST_F(ConsoleEndToEnd, StatusAndGetLearningReadOneField) {
 
 TEST_F(ConsoleEndToEnd, EStopRefusesMotionUntilReset) {
   EXPECT_EQ(reply("estop"), "OK safe state");
-  const std::string held = status();
+  const std::string held = cell_status();
   EXPECT_EQ(field(held, "safety"), "estop") << held;
   EXPECT_EQ(reply("insert"),
             "ERR not-allowed safe state (estop): no motion until 'reset' clears it");
   EXPECT_TRUE(
       reply("campaign circular-chamfered 1").starts_with("ERR not-allowed safe state (estop)"));
-  EXPECT_EQ(status(), held);  // nothing started
+  EXPECT_EQ(cell_status(), held);  // nothing started
   EXPECT_NE(reply("faults").find("safety estop"), std::string::npos);
 
   EXPECT_EQ(reply("reset"), "OK started reset");
@@ -478,6 +549,7 @@ TEST_F(ConsoleEndToEnd, ServesTwoClientsAtOnceAndQuitClosesOnlyOne) {
   const std::string during = ask(b, "status");
   EXPECT_EQ(field(during, "job"), "insert") << during;
   EXPECT_EQ(ask(b, "robotmode"), "OK RUNNING");
+  EXPECT_EQ(ask(b, "jobs queue off"), "OK jobs queue off: a job while another runs gets ERR busy");
   EXPECT_EQ(ask(b, "insert"), "ERR busy insert is running");
   EXPECT_EQ(ask(b, "campaign circular-chamfered 1"), "ERR busy insert is running");
   EXPECT_EQ(ask(b, "kb save x.csv"), "ERR busy insert is running");
@@ -486,7 +558,9 @@ TEST_F(ConsoleEndToEnd, ServesTwoClientsAtOnceAndQuitClosesOnlyOne) {
   EXPECT_FALSE(b.read_line().has_value());  // B's connection is closed
 
   const std::string event = next_event(a, "insert");
-  EXPECT_TRUE(event.starts_with("EVENT insert done insertion 1 result=")) << event;
+  EXPECT_TRUE(
+      std::regex_search(event, std::regex("^EVENT insert (done|failed) insertion 1 result=")))
+      << event;
   EXPECT_TRUE(ask(a, "status").starts_with("OK clock=sim"));  // A is still served
   EXPECT_EQ(ask(a, "quit"), "OK bye");
   EXPECT_FALSE(a.read_line().has_value());

@@ -78,7 +78,9 @@ int main(int argc, char** argv) {
   Options options;
   CLI::App app{"rac-console: operator console of the Robotic Assembly Controller"};
   rac::cli::prepare(app, "rac-console");
-  app.footer("Exit codes: 0 ok, 1 a command was refused (ERR), 2 usage error or no connection, 3 connection lost.");
+  app.footer(
+      "Exit codes: 0 ok, 1 a command was refused (ERR) or a job --wait-event waited for ended "
+      "failed or cancelled, 2 usage error or no connection, 3 connection lost.");
   app.add_option("--socket", options.socket, "console socket path")->capture_default_str();
   app.add_option("--tcp", options.tcp_port,
                  "connect to 127.0.0.1:PORT (token in $RAC_CONSOLE_TOKEN)")

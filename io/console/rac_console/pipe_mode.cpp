@@ -7,9 +7,14 @@
 namespace rac::console::tool {
 namespace {
 
-// The topic of an "EVENT <topic> ..." line.
-std::string event_topic(const std::string& line) {
-  const auto start = line.find(' ') + 1;
+// The n-th word (0-based) of a line; "" when it has fewer.
+std::string word(const std::string& line, std::size_t n) {
+  std::size_t start = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    start = line.find(' ', start);
+    if (start == std::string::npos) return "";
+    ++start;
+  }
   return line.substr(start, line.find(' ', start) - start);
 }
 
@@ -18,11 +23,43 @@ bool is_quit(const std::string& line) {
   return tokens.ok() && tokens.words.size() == 1 && tokens.words[0] == "quit";
 }
 
+// What pipe mode waits for with --wait-event TOPIC: the end event of every job of that topic
+// the commands started or queued (at least one), and whether each ended well.
+class JobWatch {
+ public:
+  explicit JobWatch(std::string topic) : topic_(std::move(topic)) {}
+  [[nodiscard]] bool active() const { return !topic_.empty(); }
+  // "OK started insert" / "OK queued insert (...)": one more end event to wait for.
+  void on_reply(const std::string& line) {
+    const std::string verb = word(line, 1);
+    if ((verb == "started" || verb == "queued") && word(line, 2) == topic_) ++expected_;
+  }
+  // "EVENT insert done|failed|cancelled ...": true when it is one of ours.
+  bool on_event(const std::string& line) {
+    if (!active() || word(line, 1) != topic_) return false;
+    const std::string outcome = word(line, 2);
+    failed_ = failed_ || outcome == "failed" || outcome == "cancelled";
+    ++seen_;
+    return true;
+  }
+  [[nodiscard]] bool satisfied() const { return seen_ >= (expected_ == 0 ? 1 : expected_); }
+  [[nodiscard]] bool started_any() const { return expected_ > 0; }
+  [[nodiscard]] bool failed() const { return failed_; }
+  [[nodiscard]] const std::string& topic() const { return topic_; }
+
+ private:
+  std::string topic_;
+  int expected_ = 0;
+  int seen_ = 0;
+  bool failed_ = false;
+};
+
 }  // namespace
 
 int run_pipe_mode(ClientConnection& connection, std::istream& input, std::ostream& output,
                   const PipeOptions& options) {
-  if (!options.wait_topic.empty()) {
+  JobWatch watch(options.wait_topic);
+  if (watch.active()) {
     const auto reply = connection.send_line("subscribe " + quote_word(options.wait_topic))
                            ? connection.read_reply()
                            : std::nullopt;
@@ -33,11 +70,6 @@ int run_pipe_mode(ClientConnection& connection, std::istream& input, std::ostrea
     }
   }
   bool all_ok = true;
-  bool waited_event_seen = false;
-  const auto is_waited_event = [&options](const std::string& line) {
-    return !options.wait_topic.empty() && classify_server_line(line) == ServerLineKind::kEvent &&
-           event_topic(line) == options.wait_topic;
-  };
   std::string command;
   while (std::getline(input, command)) {
     if (!expects_reply(command)) continue;
@@ -55,27 +87,32 @@ int run_pipe_mode(ClientConnection& connection, std::istream& input, std::ostrea
       output << *line << '\n' << std::flush;
       const auto kind = classify_server_line(*line);
       if (kind == ServerLineKind::kEvent) {
-        waited_event_seen = waited_event_seen || is_waited_event(*line);
+        (void)watch.on_event(*line);
         continue;
       }
-      if (kind != ServerLineKind::kOk) all_ok = false;
+      if (kind == ServerLineKind::kContinuation) continue;  // a multi-line reply goes on
+      if (kind == ServerLineKind::kOk) {
+        watch.on_reply(*line);
+      } else {
+        all_ok = false;
+      }
       break;
     }
     if (is_quit(command)) return all_ok ? kAllOk : kSomeErr;
   }
-  if (!options.wait_topic.empty() && !waited_event_seen) {
-    for (;;) {
-      const auto line = connection.read_line();
-      if (!line) {
-        std::cerr << "rac-console: the server closed the connection before event '"
-                  << options.wait_topic << "'\n";
-        return kConnectionLost;
-      }
-      output << *line << '\n' << std::flush;
-      if (is_waited_event(*line)) break;
+  // A refused command started nothing to wait for: waiting would hang the script.
+  const bool wait = watch.active() && (all_ok || watch.started_any());
+  while (wait && !watch.satisfied()) {
+    const auto line = connection.read_line();
+    if (!line) {
+      std::cerr << "rac-console: the server closed the connection before event '" << watch.topic()
+                << "'\n";
+      return kConnectionLost;
     }
+    output << *line << '\n' << std::flush;
+    if (classify_server_line(*line) == ServerLineKind::kEvent) (void)watch.on_event(*line);
   }
-  return all_ok ? kAllOk : kSomeErr;
+  return all_ok && !watch.failed() ? kAllOk : kSomeErr;
 }
 
 }  // namespace rac::console::tool

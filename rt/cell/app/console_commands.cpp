@@ -17,8 +17,15 @@
 namespace rac::cell {
 
 void ConsoleSession::record_job(std::string_view topic, std::string_view outcome) {
+  // Only a job's end: progress events (topics insertion, progress) are not outcomes.
+  if (topic == "insertion" || topic == "progress") return;
   std::lock_guard lock(mutex);
   last_job = std::string(topic) + " " + std::string(outcome);
+}
+
+console::JobWait ConsoleSession::wait_for(console::ClientId client) {
+  std::lock_guard lock(mutex);
+  return refuse_when_busy.contains(client) ? console::JobWait::kRefuse : console::JobWait::kQueue;
 }
 
 namespace {
@@ -37,6 +44,28 @@ std::string insertion_summary(const InsertionReport& r) {
                 r.index, r.result.c_str(), r.total_motions, r.alignment_motions,
                 r.exploration_motions, r.new_patterns, r.depth_mm, r.max_force_lb);
   return buf;
+}
+
+// "EVENT insertion job=campaign campaign=NAME index=1 of=2 result=ok ..." after every insertion
+// a console job runs (or, held, does not run: ran=no): key=value words a script can split.
+void publish_insertion(console::JobRunner& jobs, const InsertionReport& r, std::string_view job,
+                       std::string_view campaign, std::size_t of, bool ran) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf,
+                " index=%d of=%zu ran=%s result=%s motions=%d new_patterns=%d depth_mm=%.2f "
+                "max_force_lb=%.2f",
+                r.index, of, ran ? "yes" : "no", r.result.c_str(), r.total_motions, r.new_patterns,
+                r.depth_mm, r.max_force_lb);
+  std::string text = "job=" + std::string(job);
+  if (!campaign.empty()) text += " campaign=" + std::string(campaign);
+  jobs.publish("insertion", text + buf);
+}
+
+// The insert job: its event says done when the insertion succeeded, failed otherwise (a script
+// waiting for it with rac-console --wait-event insert then exits 1).
+std::string insertion_outcome(const InsertionReport& r) {
+  if (r.result != "ok") throw console::JobFailed(insertion_summary(r));
+  return insertion_summary(r);
 }
 
 // Commands that move the arm are refused in the safe state: the operator resets first, so a
@@ -119,12 +148,14 @@ std::string hold_reason(CellController& cell, const std::stop_token& stop) {
   return r.still_active.empty() ? "" : "safe state (" + safety.describe_active() + ") stays";
 }
 
-CampaignReport run_console_campaign(CellController& cell, const CampaignPlan& plan,
-                                    const std::stop_token& stop) {
+CampaignReport run_console_campaign(CellController& cell, console::JobRunner& jobs,
+                                    const CampaignPlan& plan, const std::stop_token& stop) {
   CampaignReport report;
   report.campaign = plan.name;
   std::string held;
-  for (std::size_t i = 0; i < plan.insertions.size(); ++i) {
+  const std::size_t total = plan.insertions.size();
+  int successes = 0;
+  for (std::size_t i = 0; i < total; ++i) {
     const int index = static_cast<int>(i + 1);
     if (held.empty()) held = hold_reason(cell, stop);
     InsertionReport r;
@@ -134,6 +165,12 @@ CampaignReport run_console_campaign(CellController& cell, const CampaignPlan& pl
       r = report_for(plan.insertions[i], index);
       r.comment = "not run: " + held;
     }
+    successes += r.result == "ok" ? 1 : 0;
+    publish_insertion(jobs, r, "campaign", plan.name, total, held.empty());
+    jobs.publish("progress", "job=campaign campaign=" + plan.name +
+                                 " done=" + std::to_string(i + 1) + " of=" + std::to_string(total) +
+                                 " ok=" + std::to_string(successes) +
+                                 " failed=" + std::to_string(static_cast<int>(i + 1) - successes));
     report.insertions.push_back(std::move(r));
   }
   cell.fill_figures(report);
@@ -145,10 +182,10 @@ CampaignReport run_console_campaign(CellController& cell, const CampaignPlan& pl
 
 // The campaign job: start from the campaign's knowledge base, run, write the report like
 // `rac campaign` does (report.json and one trace CSV per insertion).
-std::string campaign_job(CellController& cell, const ConsoleCampaign& c,
+std::string campaign_job(CellController& cell, console::JobRunner& jobs, const ConsoleCampaign& c,
                          const std::stop_token& stop) {
   cell.load_knowledge_base(c.kb);
-  const CampaignReport report = run_console_campaign(cell, c.plan, stop);
+  const CampaignReport report = run_console_campaign(cell, jobs, c.plan, stop);
   std::filesystem::create_directories(c.dir);
   const auto json = c.dir / "report.json";
   write_file_atomically(json, to_json(report));
@@ -163,8 +200,15 @@ Reply start_campaign(CellController& cell, console::JobRunner& jobs, ConsoleSess
                      const CommandCall& call) {
   if (auto refusal = refuse_motion_in_safe_state(cell)) return *refusal;
   // Checked before the campaign is numbered, so a refused one leaves no gap in the folders.
+  const console::JobWait wait = s.wait_for(call.client);
   if (const std::string other = jobs.running_topic(); !other.empty()) {
-    return Reply::error(ErrorCode::kBusy, other + " is running");
+    if (wait == console::JobWait::kRefuse)
+      return Reply::error(ErrorCode::kBusy, other + " is running");
+    if (jobs.waiting_topics().size() >= console::JobRunner::kMaxWaiting) {
+      return Reply::error(ErrorCode::kBusy, other + " is running and " +
+                                                std::to_string(console::JobRunner::kMaxWaiting) +
+                                                " jobs wait (the queue's limit)");
+    }
   }
   std::optional<std::int64_t> count;
   if (call.args.size() > 1) count = console::parse_integer(call.args[1]);
@@ -175,7 +219,8 @@ Reply start_campaign(CellController& cell, console::JobRunner& jobs, ConsoleSess
     return Reply::error(ErrorCode::kBadArguments, e.what());
   }
   Reply reply = console::start_job(
-      jobs, "campaign", [&cell, c](std::stop_token stop) { return campaign_job(cell, c, stop); });
+      jobs, "campaign",
+      [&cell, &jobs, c](std::stop_token stop) { return campaign_job(cell, jobs, c, stop); }, wait);
   if (!reply.ok) return reply;
   reply.text += " " + c.plan.name + ": " + std::to_string(c.plan.insertions.size()) +
                 " insertions from " + c.plan.kb + ", profile " + cell.profile().name;
@@ -211,27 +256,37 @@ void add_status(console::CommandRegistry& reg, CellController& cell, console::Jo
   });
 }
 
-void add_safety(console::CommandRegistry& reg, CellController& cell, console::JobRunner& jobs) {
-  reg.add_emergency("stop", "finish the present step, then hold", [&](const CommandCall&) {
-    cell.safety().trip(SafetyCause::kOperatorStop, rt::real_clock().now());
-    return ok("holding after the present step");
-  });
-  reg.add_emergency("estop", "safe state now: zero increments, NNC paused",
+void add_safety(console::CommandRegistry& reg, CellController& cell, console::JobRunner& jobs,
+                ConsoleSession& s) {
+  // Jobs queued behind the present one would only meet the safe state: they are dropped, and
+  // each one's client is told (EVENT <topic> cancelled ...).
+  reg.add_emergency("stop", "finish the present step, then hold (waiting jobs are cancelled)",
+                    [&](const CommandCall&) {
+                      cell.safety().trip(SafetyCause::kOperatorStop, rt::real_clock().now());
+                      (void)jobs.cancel_waiting("by the operator's stop");
+                      return ok("holding after the present step");
+                    });
+  reg.add_emergency("estop", "safe state now: zero increments, NNC paused, jobs stopped",
                     [&](const CommandCall&) {
                       cell.safety().trip(SafetyCause::kEmergencyStop, rt::real_clock().now());
+                      (void)jobs.cancel_waiting("by the operator's estop");
                       jobs.request_stop();
                       return ok("safe state");
                     });
   reg.add_simple("reset", "leave the safe state (only for causes that are gone)",
-                 [&](const CommandCall&) {
-                   return console::start_job(jobs, "reset", [&](std::stop_token) {
-                     const auto r = cell.reset();
-                     std::string out = "cleared";
-                     for (auto c : r.cleared) out.append(" ").append(to_string(c));
-                     out.append("; still active");
-                     for (auto c : r.still_active) out.append(" ").append(to_string(c));
-                     return out;
-                   });
+                 [&](const CommandCall& call) {
+                   return console::start_job(
+                       jobs, "reset",
+                       [&](std::stop_token) {
+                         const auto r = cell.reset();
+                         std::string out = "cleared";
+                         for (auto c : r.cleared) out.append(" ").append(to_string(c));
+                         out.append("; still active");
+                         for (auto c : r.still_active) out.append(" ").append(to_string(c));
+                         if (!r.still_active.empty()) throw console::JobFailed(out);
+                         return out;
+                       },
+                       s.wait_for(call.client));
                  });
   reg.add({"inject",
            {{"spec", console::non_empty()}},
@@ -269,10 +324,13 @@ void add_learning(console::CommandRegistry& reg, CellController& cell, console::
            "record the present steady pattern with this motion (a primitive pair)",
            [&](const CommandCall& c) {
              const auto motion = *nnc::parse_motion(c.args[0]);
-             return console::start_job(jobs, "teach", [&cell, motion](std::stop_token) {
-               cell.teach(motion);
-               return "taught " + std::string(nnc::to_string(motion));
-             });
+             return console::start_job(
+                 jobs, "teach",
+                 [&cell, motion](std::stop_token) {
+                   cell.teach(motion);
+                   return "taught " + std::string(nnc::to_string(motion));
+                 },
+                 s.wait_for(c.client));
            }});
   reg.add({"kb load",
            {{"file", console::non_empty()}},
@@ -289,11 +347,13 @@ void add_learning(console::CommandRegistry& reg, CellController& cell, console::
              if (!std::filesystem::is_regular_file(file)) {
                return Reply::error(ErrorCode::kBadArguments, "kb load: no file " + c.args[0]);
              }
-             return console::start_job(jobs, "kb",
-                                       [&cell, file, name = c.args[0]](std::stop_token) {
-                                         cell.load_knowledge_base(file);
-                                         return "loaded " + name;
-                                       });
+             return console::start_job(
+                 jobs, "kb",
+                 [&cell, file, name = c.args[0]](std::stop_token) {
+                   cell.load_knowledge_base(file);
+                   return "loaded " + name;
+                 },
+                 s.wait_for(c.client));
            }});
   reg.add({"kb save",
            {{"file", console::non_empty()}, {"--force", console::one_of({"--force"})}},
@@ -308,11 +368,13 @@ void add_learning(console::CommandRegistry& reg, CellController& cell, console::
              } catch (const KbPathError& e) {
                return Reply::error(ErrorCode::kNotAllowed, e.what());
              }
-             return console::start_job(jobs, "kb",
-                                       [&cell, file, name = c.args[0]](std::stop_token) {
-                                         cell.save_knowledge_base(file);
-                                         return "saved " + name;
-                                       });
+             return console::start_job(
+                 jobs, "kb",
+                 [&cell, file, name = c.args[0]](std::stop_token) {
+                   cell.save_knowledge_base(file);
+                   return "saved " + name;
+                 },
+                 s.wait_for(c.client));
            }});
   reg.add_simple("kb show", "knowledge base size, PKB and learnt pairs",
                  [&](const CommandCall&) { return ok(cell.status_line()); });
@@ -349,26 +411,32 @@ void add_motion(console::CommandRegistry& reg, CellController& cell, console::Jo
              s.parts = c.args[0];
              return ok("parts " + c.args[0]);
            }});
-  reg.add_simple("insert", "run one insertion from the placed offset", [&](const CommandCall&) {
-    if (auto refusal = refuse_motion_in_safe_state(cell)) return *refusal;
-    InsertionPlan plan;
-    int index = 0;
-    {
-      std::lock_guard lock(s.mutex);
-      plan.parts = s.parts;
-      plan.offset = s.offset;
-      plan.learning = std::string(nnc::to_string(cell.learning()));
-      index = s.insertions + 1;
-    }
-    Reply reply = console::start_job(jobs, "insert", [&cell, plan, index](std::stop_token) {
-      return insertion_summary(cell.insert(plan, index));
-    });
-    if (reply.ok) {
-      std::lock_guard lock(s.mutex);
-      s.insertions = index;  // counted only when it started
-    }
-    return reply;
-  });
+  reg.add_simple("insert", "run one insertion from the placed offset",
+                 [&](const CommandCall& call) {
+                   if (auto refusal = refuse_motion_in_safe_state(cell)) return *refusal;
+                   InsertionPlan plan;
+                   int index = 0;
+                   {
+                     std::lock_guard lock(s.mutex);
+                     plan.parts = s.parts;
+                     plan.offset = s.offset;
+                     plan.learning = std::string(nnc::to_string(cell.learning()));
+                     index = s.insertions + 1;
+                   }
+                   Reply reply = console::start_job(
+                       jobs, "insert",
+                       [&cell, &jobs, plan, index](std::stop_token) {
+                         const InsertionReport r = cell.insert(plan, index);
+                         publish_insertion(jobs, r, "insert", "", 1, true);
+                         return insertion_outcome(r);
+                       },
+                       s.wait_for(call.client));
+                   if (reply.ok) {
+                     std::lock_guard lock(s.mutex);
+                     s.insertions = index;  // counted only when it started
+                   }
+                   return reply;
+                 });
   reg.add({"campaign",
            {{"file", console::non_empty()}, {"insertions", console::integer_in(1, 100000)}},
            1,
@@ -381,10 +449,14 @@ void add_motion(console::CommandRegistry& reg, CellController& cell, console::Jo
            0,
            0,
            "tare the sensor in free space (next insertion re-biases too)",
-           [&](const CommandCall&) {
-             return console::start_job(jobs, "bias", [&cell](std::stop_token) {
-               return cell.bias_now() ? std::string("biased") : std::string("bias failed");
-             });
+           [&](const CommandCall& call) {
+             return console::start_job(
+                 jobs, "bias",
+                 [&cell](std::stop_token) {
+                   if (!cell.bias_now()) throw console::JobFailed("bias failed (sensor fault)");
+                   return std::string("biased");
+                 },
+                 s.wait_for(call.client));
            }});
 }
 
@@ -421,16 +493,53 @@ void add_params(console::CommandRegistry& reg, CellController& cell, ConsoleSess
            }});
 }
 
+// One job runs at a time; others queue behind it (at most JobRunner::kMaxWaiting), unless the
+// client asked to be told "busy" instead.
+void add_jobs(console::CommandRegistry& reg, console::JobRunner& jobs, ConsoleSession& s) {
+  reg.add_simple("jobs show", "the running job and the jobs waiting behind it, in order",
+                 [&](const CommandCall&) {
+                   const std::string running = jobs.running_topic();
+                   std::string out = "running=" + (running.empty() ? "none" : running);
+                   const auto waiting = jobs.waiting_topics();
+                   out += " waiting=" + std::to_string(waiting.size()) +
+                          " limit=" + std::to_string(console::JobRunner::kMaxWaiting);
+                   for (const auto& topic : waiting) out += " " + topic;
+                   return ok(out);
+                 });
+  reg.add({"jobs queue",
+           {{"on|off", console::one_of({"on", "off"})}},
+           1,
+           1,
+           "this connection's jobs wait behind a running one (on, the default) or are refused "
+           "with ERR busy (off)",
+           [&](const CommandCall& c) {
+             std::lock_guard lock(s.mutex);
+             if (c.args[0] == "off") {
+               s.refuse_when_busy.insert(c.client);
+               return ok("jobs queue off: a job while another runs gets ERR busy");
+             }
+             s.refuse_when_busy.erase(c.client);
+             return ok("jobs queue on: a job while another runs waits its turn");
+           }});
+  reg.add_simple("jobs cancel", "drop the waiting jobs (the running one goes on; 'stop' ends it)",
+                 [&](const CommandCall&) {
+                   return ok("cancelled " +
+                             std::to_string(jobs.cancel_waiting("by 'jobs cancel'")) +
+                             " waiting job(s)");
+                 });
+}
+
 }  // namespace
 
 void register_console_commands(console::CommandRegistry& registry, CellController& cell,
                                console::JobRunner& jobs, ConsoleSession& session) {
   add_status(registry, cell, jobs, session);
   register_query_commands(registry, cell, jobs, session.units);
-  add_safety(registry, cell, jobs);
+  add_safety(registry, cell, jobs, session);
   add_learning(registry, cell, jobs, session);
   add_motion(registry, cell, jobs, session);
   add_params(registry, cell, session);
+  add_jobs(registry, jobs, session);
 }
 
 }  // namespace rac::cell

@@ -8,6 +8,7 @@
 #include <array>
 #include <filesystem>
 #include <mutex>
+#include <set>
 #include <string>
 #include <string_view>
 
@@ -32,8 +33,12 @@ struct ConsoleSession {
   std::filesystem::path kb_dir;   // `kb load|save FILE` stay inside it (the telemetry dir)
   DisplayUnits units = DisplayUnits::kImperial;  // `rac run --units`: set before the server starts
 
+  std::set<console::ClientId> refuse_when_busy;  // `jobs queue off`: ERR busy, not a queue
+
   /// The JobRunner's publish hook calls this with every job's end ("done ..." / "failed ...").
   void record_job(std::string_view topic, std::string_view outcome);
+  /// Whether `client`'s jobs queue behind a running one (the default) or are refused.
+  [[nodiscard]] console::JobWait wait_for(console::ClientId client);
 };
 
 /// Registers every operator command on `registry`.
