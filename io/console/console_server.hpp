@@ -81,6 +81,10 @@ struct ServerConfig {
   /// A handler that runs longer than this [ns] (measured on rt::real_clock()) is logged with
   /// its command's name: it held up every client, and its work belongs in a JobRunner.
   rt::Nanos handler_budget = 10 * rt::kNanosPerMilli;
+  /// Called on the server thread when a client's connection closes (EOF, quit, error, a
+  /// refusal, shutdown), after its last reply: the commands' per-client state (control) is
+  /// released here. Empty: nothing.
+  std::function<void(ClientId)> on_disconnect;
   /// Log sink for connects, disconnects, dropped clients and stale sockets (server thread and
   /// start()/stop() caller). Empty: spdlog's default logger.
   std::function<void(std::string_view)> log;

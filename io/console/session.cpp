@@ -332,6 +332,7 @@ void Session::close(std::string_view why) {
   closing_ = true;
   close_socket();
   core_.log("console: client " + std::to_string(id_) + " (" + peer_ + ") " + std::string(why));
+  if (core_.config.on_disconnect) core_.config.on_disconnect(id_);
   core_.remove(id_);  // may drop the last owner but one: a handler's copy keeps us alive
 }
 

@@ -463,10 +463,85 @@ TEST_F(ConsoleEndToEnd, EStopRefusesMotionUntilReset) {
   EXPECT_EQ(cell_status(), held);  // nothing started
   EXPECT_NE(reply("faults").find("safety estop"), std::string::npos);
 
+  // A plain reset leaves the e-stop: it needs the controlling client's acknowledgement.
   EXPECT_EQ(reply("reset"), "OK started reset");
+  EXPECT_EQ(field(wait_idle(), "safety"), "estop");
+  EXPECT_EQ(reply("result"),
+            "OK reset failed cleared; still active estop (the e-stop needs 'acknowledge estop' "
+            "from the client holding control)");
+  EXPECT_EQ(reply("acknowledge estop"),
+            "ERR not-allowed an e-stop is acknowledged only by the client holding control: send "
+            "'control take' first");
+  const auto ack = console("control take\nacknowledge estop\n", "--wait-event reset");
+  EXPECT_EQ(ack.exit_code, 0) << ack.text();
   const std::string after = wait_idle();
-  EXPECT_EQ(reply("result"), "OK reset done cleared estop; still active");
+  EXPECT_EQ(reply("result"), "OK reset done acknowledged estop; cleared estop; still active");
   EXPECT_EQ(field(after, "safety"), "none") << after;
+  EXPECT_EQ(reply("acknowledge estop"),
+            "ERR not-allowed an e-stop is acknowledged only by the client holding control: send "
+            "'control take' first");
+}
+
+TEST_F(ConsoleEndToEnd, OneClientHoldsControlTheOthersAreReadOnlyAndADisconnectFreesIt) {
+  auto a = connect();
+  auto b = connect();
+  EXPECT_EQ(ask(b, "subscribe control"), "OK subscribed to control");
+  EXPECT_EQ(ask(a, "control show"), "OK control free");
+  const std::string taken = ask(a, "control take");
+  ASSERT_TRUE(std::regex_match(taken, std::regex("OK control taken: client ([0-9]+); the other "
+                                                 "clients are read-only")))
+      << taken;
+  const std::string a_id =
+      taken.substr(std::string("OK control taken: client ").size(),
+                   taken.find(';') - std::string("OK control taken: client ").size());
+  EXPECT_EQ(next_event(b, "control"), "EVENT control taken by client " + a_id);
+  EXPECT_EQ(ask(a, "control show"), "OK control client " + a_id + " (you)");
+  EXPECT_EQ(ask(b, "control show"), "OK control client " + a_id);
+
+  // B reads, and is refused everything that changes the cell, with the reason; nothing changes.
+  const std::string before = cell_status();
+  const std::string read_only = "ERR not-allowed read-only: client " + a_id +
+                                " holds control (it sends 'control release' or disconnects; then "
+                                "'control take')";
+  for (const char* change :
+       {"insert", "place 1 1 0", "learn off", "set max_steps 5", "reset", "kb save b.csv",
+        "campaign circular-chamfered 1", "bias", "jobs cancel",
+        "inject nnc-stall@insertion=1,step=2:50ms", "parts circular-chamfered"}) {
+    EXPECT_EQ(ask(b, change), read_only) << change;
+  }
+  EXPECT_EQ(ask(b, "control take"), "ERR not-allowed client " + a_id +
+                                        " holds control; it must 'control release' or disconnect "
+                                        "first");
+  EXPECT_EQ(ask(b, "control release"),
+            "ERR not-allowed you do not hold control; client " + a_id + " does");
+  EXPECT_TRUE(ask(b, "status").starts_with("OK clock=sim"));
+  EXPECT_EQ(ask(b, "get learning"), "OK learning ON");
+  EXPECT_EQ(cell_status(), before);
+
+  // Anyone may stop the cell; only the controlling client acknowledges the e-stop.
+  EXPECT_EQ(ask(b, "estop"), "OK safe state");
+  EXPECT_EQ(ask(b, "acknowledge estop"), "ERR not-allowed read-only: client " + a_id +
+                                             " holds control, and only it acknowledges the e-stop");
+
+  // A goes away: control is free, the cell stays in its safe state.
+  EXPECT_EQ(ask(a, "quit"), "OK bye");
+  EXPECT_EQ(next_event(b, "control"),
+            "EVENT control free: client " + a_id + " disconnected; the cell stays as it is");
+  EXPECT_EQ(ask(b, "safetystatus"), "OK EMERGENCY_STOP");
+  EXPECT_EQ(ask(b, "control show"), "OK control free");
+  EXPECT_EQ(ask(b, "acknowledge estop"),
+            "ERR not-allowed an e-stop is acknowledged only by the client holding control: send "
+            "'control take' first");
+  EXPECT_TRUE(ask(b, "control take").starts_with("OK control taken: client "));
+  EXPECT_EQ(ask(b, "subscribe reset"), "OK subscribed to control reset");
+  EXPECT_EQ(ask(b, "acknowledge estop"), "OK started reset");
+  EXPECT_EQ(next_event(b, "reset"),
+            "EVENT reset done acknowledged estop; cleared estop; still active");
+  EXPECT_EQ(ask(b, "safetystatus"), "OK NORMAL");
+  EXPECT_EQ(ask(b, "control release"), "OK control released");
+  EXPECT_EQ(ask(b, "acknowledge estop"),
+            "ERR not-allowed an e-stop is acknowledged only by the "
+            "client holding control: send 'control take' first");
 }
 
 TEST_F(ConsoleEndToEnd, EStopDuringACampaignHoldsTheCellAndTheRestIsNotRun) {
@@ -495,7 +570,7 @@ TEST_F(ConsoleEndToEnd, EStopDuringACampaignHoldsTheCellAndTheRestIsNotRun) {
   EXPECT_EQ(j["insertions"][1]["total_motions"], 0);
   EXPECT_EQ(j["insertions"][1]["comment"],
             "not run: operator stop (estop): the cell holds until 'reset'");
-  EXPECT_EQ(reply("reset"), "OK started reset");
+  EXPECT_EQ(console("control take\nacknowledge estop\n", "--wait-event reset").exit_code, 0);
   EXPECT_EQ(field(wait_idle(), "safety"), "none");
 }
 

@@ -6,6 +6,7 @@
 #include <set>
 
 #include "nnc/motion.hpp"
+#include "rt/cell/app/console_control.hpp"
 #include "rt/cell/app/console_queries.hpp"
 #include "rt/cell/campaign/campaign_plan.hpp"
 #include "rt/cell/campaign/campaign_report.hpp"
@@ -17,8 +18,11 @@
 namespace rac::cell {
 
 void ConsoleSession::record_job(std::string_view topic, std::string_view outcome) {
-  // Only a job's end: progress events (topics insertion, progress) are not outcomes.
-  if (topic == "insertion" || topic == "progress") return;
+  // Only a job's end (done|failed|cancelled ...), not progress or control events.
+  if (!outcome.starts_with("done") && !outcome.starts_with("failed") &&
+      !outcome.starts_with("cancelled")) {
+    return;
+  }
   std::lock_guard lock(mutex);
   last_job = std::string(topic) + " " + std::string(outcome);
 }
@@ -273,7 +277,9 @@ void add_safety(console::CommandRegistry& reg, CellController& cell, console::Jo
                       jobs.request_stop();
                       return ok("safe state");
                     });
-  reg.add_simple("reset", "leave the safe state (only for causes that are gone)",
+  reg.add_simple("reset",
+                 "leave the safe state (only for causes that are gone; never the e-stop: "
+                 "'acknowledge estop')",
                  [&](const CommandCall& call) {
                    return console::start_job(
                        jobs, "reset",
@@ -283,6 +289,11 @@ void add_safety(console::CommandRegistry& reg, CellController& cell, console::Jo
                          for (auto c : r.cleared) out.append(" ").append(to_string(c));
                          out.append("; still active");
                          for (auto c : r.still_active) out.append(" ").append(to_string(c));
+                         if (cell.safety().active(SafetyCause::kEmergencyStop)) {
+                           out +=
+                               " (the e-stop needs 'acknowledge estop' from the client holding "
+                               "control)";
+                         }
                          if (!r.still_active.empty()) throw console::JobFailed(out);
                          return out;
                        },
@@ -533,13 +544,19 @@ void add_jobs(console::CommandRegistry& reg, console::JobRunner& jobs, ConsoleSe
 
 void register_console_commands(console::CommandRegistry& registry, CellController& cell,
                                console::JobRunner& jobs, ConsoleSession& session) {
-  add_status(registry, cell, jobs, session);
-  register_query_commands(registry, cell, jobs, session.units);
-  add_safety(registry, cell, jobs, session);
-  add_learning(registry, cell, jobs, session);
-  add_motion(registry, cell, jobs, session);
-  add_params(registry, cell, session);
-  add_jobs(registry, jobs, session);
+  // Every command goes through the control gate (console_control.hpp): a command added here
+  // changes the cell, and is refused to read-only clients, unless the gate lists it as
+  // read-only.
+  console::CommandRegistry all;
+  add_status(all, cell, jobs, session);
+  register_query_commands(all, cell, jobs, session.units);
+  add_safety(all, cell, jobs, session);
+  add_control_commands(all, cell, jobs, session);
+  add_learning(all, cell, jobs, session);
+  add_motion(all, cell, jobs, session);
+  add_params(all, cell, session);
+  add_jobs(all, jobs, session);
+  for (const auto* spec : all.commands()) registry.add(gate_by_control(*spec, session));
 }
 
 }  // namespace rac::cell

@@ -8,6 +8,7 @@
 #include <array>
 #include <filesystem>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <string>
 #include <string_view>
@@ -34,6 +35,7 @@ struct ConsoleSession {
   DisplayUnits units = DisplayUnits::kImperial;  // `rac run --units`: set before the server starts
 
   std::set<console::ClientId> refuse_when_busy;  // `jobs queue off`: ERR busy, not a queue
+  std::optional<console::ClientId> controller;   // console_control.hpp: who holds control
 
   /// The JobRunner's publish hook calls this with every job's end ("done ..." / "failed ...").
   void record_job(std::string_view topic, std::string_view outcome);

@@ -13,6 +13,7 @@
 #include "io/jr3/mapping.hpp"
 #include "nnc/kb_file.hpp"
 #include "rt/cell/app/console_commands.hpp"
+#include "rt/cell/app/console_control.hpp"
 #include "rt/cell/app/service_notifier.hpp"
 #include "rt/cell/campaign/simulated_cell.hpp"
 #include "rt/cell/config/learning_profile_file.hpp"
@@ -162,6 +163,10 @@ int RunCommand::run() {
     });
     console::CommandRegistry registry;
     register_console_commands(registry, cell, jobs, session);
+    // A client that disconnects gives control up; the cell stays as it is (console_control.hpp).
+    server_config.on_disconnect = [&session, &jobs](console::ClientId id) {
+      console_client_left(session, jobs, id);
+    };
     server = std::make_unique<console::ConsoleServer>(server_config, std::move(registry));
     cell.set_event_sink(
         [&server](const std::string& line) { server->publish_event("fault", line); });

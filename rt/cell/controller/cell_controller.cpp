@@ -621,7 +621,7 @@ void CellController::discard_unsent_motion() {
             " motion command(s) the safe state stopped before they were sent");
 }
 
-Safety::ResetResult CellController::reset() {
+Safety::ResetResult CellController::reset(bool acknowledge_estop) {
   const auto& link = motion_port_->status();
   // A broken line stays broken until it is reopened: neither the abort it caused nor the lost
   // link is gone.
@@ -640,6 +640,8 @@ Safety::ResetResult CellController::reset() {
         return line_ok && !alter_->fault();
       case SafetyCause::kLinkLost:
         return line_ok;
+      case SafetyCause::kEmergencyStop:
+        return acknowledge_estop;
       default:
         return true;  // operator stop/e-stop and KB errors: the operator's reset clears them
     }

@@ -107,8 +107,9 @@ class CellController {
   [[nodiscard]] std::optional<rt::SimClock::Registration> join_lockstep();
 
   /// The operator's reset: acknowledges the sensor's latches, lets a passing condition settle
-  /// (up to 1 s), then clears each safety cause whose condition is gone.
-  Safety::ResetResult reset();
+  /// (up to 1 s), then clears each safety cause whose condition is gone. The operator's e-stop
+  /// is cleared only with `acknowledge_estop` (the console's `acknowledge estop`).
+  Safety::ResetResult reset(bool acknowledge_estop = false);
   /// Tares the sensor now (control thread). @return false on a sensor fault.
   bool bias_now();
   /// Run-time parameters (max_steps, end_depth_mm): read and change from any thread; a change
