@@ -2,6 +2,7 @@
 # its own non-RT thread) and the rac-console client.
 add_library(rac_io_console STATIC
   client_connection.cpp
+  command_completion.cpp
   command_registry.cpp
   console_error.cpp
   console_server.cpp

@@ -122,9 +122,15 @@ std::optional<std::string> ClientConnection::read_line() {
 }
 
 std::optional<std::string> ClientConnection::read_reply() {
+  std::string reply;
   for (;;) {
     auto line = read_line();
-    if (!line || classify_server_line(*line) != ServerLineKind::kEvent) return line;
+    if (!line) return line;
+    const auto kind = classify_server_line(*line);
+    if (kind == ServerLineKind::kEvent) continue;
+    reply += *line;
+    if (kind != ServerLineKind::kContinuation) return reply;
+    reply += '\n';
   }
 }
 

@@ -35,7 +35,8 @@ class ClientConnection {
   /// Next line without its '\n' (and '\r'); blocks. nullopt at end of stream or error.
   /// Lines longer than kMaxServerLineBytes are cut there.
   [[nodiscard]] std::optional<std::string> read_line();
-  /// Next line that is not an EVENT (events are skipped); nullopt at end of stream.
+  /// The next reply (events are skipped): its line, or, for a multi-line reply, its "OK- "
+  /// continuation lines and its final line joined with '\n'; nullopt at end of stream.
   [[nodiscard]] std::optional<std::string> read_reply();
 
   /// Read whatever the socket has now without blocking (for poll loops). @return false at end

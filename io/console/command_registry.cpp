@@ -223,9 +223,18 @@ std::string CommandRegistry::usage(const CommandSpec& spec) {
   std::string text = spec.name;
   for (std::size_t i = 0; i < spec.max_args; ++i) {
     const auto& arg = spec.args[std::min(i, spec.args.size() - 1)];
-    text += i < spec.min_args ? " " + arg.name : " [" + arg.name + "]";
+    std::string shown;
+    for (const auto& c : arg.choices) shown += (shown.empty() ? "" : "|") + c;
+    if (shown.empty()) shown = "<" + arg.name + ">";
+    text += i < spec.min_args ? " " + shown : " [" + shown + "]";
   }
   return text;
+}
+
+ArgSpec choice(std::string name, std::initializer_list<std::string_view> choices) {
+  ArgSpec arg(std::move(name), one_of(choices));
+  for (const auto c : choices) arg.choices.emplace_back(c);
+  return arg;
 }
 
 Reply CommandRegistry::check_args(const CommandSpec& spec,

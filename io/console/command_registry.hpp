@@ -51,11 +51,19 @@ using Validator = std::function<std::optional<std::string>(std::string_view)>;
 [[nodiscard]] std::optional<double> parse_number(std::string_view text) noexcept;
 [[nodiscard]] std::optional<std::int64_t> parse_integer(std::string_view text) noexcept;
 
-/// A positional argument: its name (for usage and error messages) and its check.
+/// A positional argument: its name (for usage and error messages) and its check. `choices`,
+/// when given, are the only words it takes: usage shows them ("on|off") instead of the name,
+/// and rac-console completes them.
 struct ArgSpec {
+  ArgSpec(std::string name_in, Validator check_in = any_text(),
+          std::vector<std::string> choices_in = {})
+      : name(std::move(name_in)), check(std::move(check_in)), choices(std::move(choices_in)) {}
   std::string name;
-  Validator check = any_text();
+  Validator check;
+  std::vector<std::string> choices;
 };
+/// An argument that is one of `choices` (its check is one_of(choices)).
+[[nodiscard]] ArgSpec choice(std::string name, std::initializer_list<std::string_view> choices);
 
 /// Identifies a connected client for the lifetime of its connection (never reused).
 using ClientId = std::uint64_t;
@@ -103,7 +111,9 @@ class CommandRegistry {
   /// why not (unknown-command, bad-arguments). Exceptions from the handler become ERR failed.
   [[nodiscard]] Reply dispatch(std::span<const std::string> words, ClientId client) const;
 
-  /// "name arg1 arg2 [arg3]", e.g. "place dx dy drz".
+  /// "name <arg1> <arg2> [<arg3>]", choices as "a|b": e.g. "place <dx> <dy> <drz>",
+  /// "learn on|off|start|stop", "wrench [lb|si]". The name is the words before the first '<',
+  /// '[' or choice word (rac-console's completion reads it so).
   [[nodiscard]] static std::string usage(const CommandSpec& spec);
 
   /// Every command in name order (for help).

@@ -170,6 +170,15 @@ std::string format_reply(const Reply& reply) {
   return line;
 }
 
+std::vector<std::string> format_reply_lines(const Reply& reply) {
+  std::vector<std::string> out;
+  if (reply.ok) {
+    for (const auto& line : reply.lines) out.push_back("OK- " + sanitise(line));
+  }
+  out.push_back(format_reply(reply));
+  return out;
+}
+
 std::string format_event(std::string_view topic, std::string_view text) {
   std::string word = sanitise(topic.empty() ? std::string_view("event") : topic);
   for (char& c : word) {

@@ -9,6 +9,10 @@
 //  - One command per line, terminated by '\n'; a '\r' just before the '\n' is dropped (telnet,
 //    `nc -C`). A line holds at most kMaxLineBytes bytes, not counting the terminator.
 //  - Every command line gets exactly one reply line:  "OK[ <text>]"  or  "ERR <code> <message>".
+//    An OK reply may be preceded by continuation lines "OK- <text>" (help, kb show): a client
+//    reads lines until the first that is not "OK-" (nor an EVENT), and that line ends the reply.
+//    ERR replies are always one line. A client that ignores continuation lines still finds
+//    the reply's status in its last line; single-line replies are unchanged.
 //  - Lines that are empty, only blanks, or whose first non-blank character is '#' (a comment, so
 //    command files can be piped) are ignored and get no reply.
 //  - The server may send "EVENT <topic> <text>" lines at any time to clients that subscribed;
@@ -81,17 +85,29 @@ struct Reply {
   bool ok = true;
   ErrorCode code = ErrorCode::kFailed;  ///< meaningful only when !ok
   std::string text;                     ///< OK text or error message; one line (sanitised)
+  std::vector<std::string> lines;       ///< OK only: continuation lines sent before `text`
+
+  /// An OK reply of several lines: `lines` as "OK- ..." lines, then "OK <last>".
+  [[nodiscard]] static Reply multiline(std::vector<std::string> lines, std::string last) {
+    Reply r{true, ErrorCode::kFailed, std::move(last), {}};
+    r.lines = std::move(lines);
+    return r;
+  }
 
   [[nodiscard]] static Reply success(std::string text = {}) {
-    return {true, ErrorCode::kFailed, std::move(text)};
+    return {true, ErrorCode::kFailed, std::move(text), {}};
   }
   [[nodiscard]] static Reply error(ErrorCode code, std::string message) {
-    return {false, code, std::move(message)};
+    return {false, code, std::move(message), {}};
   }
 };
 
-/// "OK <text>" / "OK" / "ERR <code> <message>", without the '\n'. Text is sanitised.
+/// "OK <text>" / "OK" / "ERR <code> <message>", without the '\n'. Text is sanitised. The final
+/// line only: see format_reply_lines() for a multi-line reply.
 [[nodiscard]] std::string format_reply(const Reply& reply);
+/// Every line of the reply, in sending order: "OK- <line>" for each continuation line (OK
+/// replies only), then format_reply(reply).
+[[nodiscard]] std::vector<std::string> format_reply_lines(const Reply& reply);
 /// "EVENT <topic> <text>" (or "EVENT <topic>"), without the '\n'. Topic and text sanitised;
 /// blanks in the topic become '-' so the topic stays one word.
 [[nodiscard]] std::string format_event(std::string_view topic, std::string_view text);

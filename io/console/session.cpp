@@ -191,7 +191,9 @@ bool Session::on_line(const FramedLine& line) {
   sent_line_ = true;
   last_line_ = rt::real_clock().now();
   const auto reply = answer(line);
-  if (reply) deliver(format_reply(*reply));
+  if (reply) {
+    for (const auto& out : format_reply_lines(*reply)) deliver(out);
+  }
   // Before authentication the only acceptable line is "auth <token>": a bad one ends it.
   if (!authenticated_ && reply && !reply->ok) close_after_flush();
   return !closing_ && !closed_;

@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -157,6 +158,8 @@ class ConsoleEndToEnd : public ::testing::Test {
   }
 
   std::string status() { return reply("status"); }
+  /// Every line of the reply to one command, joined with '\n'.
+  std::string reply_lines(const std::string& command) { return console(command + "\n").text(); }
   // The status without the thread placement fields: which CPU an unpinned thread ran on last is
   // the kernel's business from one moment to the next, not the cell's state.
   std::string cell_status() {
@@ -226,18 +229,70 @@ TEST_F(ConsoleEndToEnd, GreetsListsEveryCommandAndReportsStatus) {
   ASSERT_TRUE(banner);
   EXPECT_TRUE(banner->starts_with("RAC rac console protocol 1")) << *banner;
 
+  // help is a multi-line reply: one "OK- usage  summary" line per command, then a final OK line.
   const std::string help = ask(c, "help");
-  ASSERT_TRUE(help.starts_with("OK ")) << help;
-  for (const char* command : {"status ",     "result ",         "bias ",
-                              "learn state", "kb load file",    "kb save file [--force]",
-                              "kb show ",    "teach motion",    "place dx dy drz",
-                              "parts name",  "insert ",         "campaign file [insertions]",
-                              "stop ",       "estop ",          "reset ",
-                              "get param",   "set param value", "latency ",
-                              "faults ",     "inject spec",     "quit "}) {
-    EXPECT_NE(help.find(command), std::string::npos) << command << " missing from: " << help;
+  std::vector<std::string> lines;
+  std::istringstream split(help);
+  for (std::string line; std::getline(split, line);) lines.push_back(line);
+  ASSERT_GT(lines.size(), 30u) << help;
+  for (std::size_t i = 0; i + 1 < lines.size(); ++i) {
+    EXPECT_TRUE(lines[i].starts_with("OK- ")) << lines[i];
+    EXPECT_LT(lines[i].size(), 240u) << "readable lines: " << lines[i];
   }
-  EXPECT_NE(ask(c, "help campaign").find("first N insertions"), std::string::npos);
+  EXPECT_EQ(lines.back(),
+            "OK " + std::to_string(lines.size() - 1) + " commands; 'help <command>' shows one");
+  for (const char* usage : {"status",
+                            "result",
+                            "bias",
+                            "learn on|off|start|stop",
+                            "kb load <file>",
+                            "kb save <file> [--force]",
+                            "kb show",
+                            "teach X+|X-|Y+|Y-|Z+|Z-|Rx+|Rx-|Ry+|Ry-|Rz+|Rz-",
+                            "place <dx> <dy> <drz>",
+                            "parts <name>",
+                            "insert",
+                            "campaign <file> [<insertions>]",
+                            "stop",
+                            "estop",
+                            "reset",
+                            "get learning|parts|offset|max_steps|end_depth_mm",
+                            "set max_steps|end_depth_mm <value>",
+                            "latency",
+                            "faults",
+                            "inject <spec>",
+                            "robotmode",
+                            "safetystatus",
+                            "wrench [lb|si]",
+                            "control take",
+                            "acknowledge estop",
+                            "jobs queue on|off",
+                            "help [<command>]",
+                            "quit"}) {
+    const bool listed = std::any_of(lines.begin(), lines.end(), [&](const std::string& l) {
+      return l.starts_with("OK- " + std::string(usage) + "  ");
+    });
+    EXPECT_TRUE(listed) << usage << " missing from:\n" << help;
+  }
+  const std::string one = ask(c, "help campaign");
+  EXPECT_TRUE(one.starts_with("OK- usage: campaign <file> [<insertions>]\nOK-   run a campaign"))
+      << one;
+  EXPECT_NE(one.find("first N insertions"), std::string::npos) << one;
+  EXPECT_TRUE(
+      one.ends_with("\nOK campaign <file> [<insertions>] -- run a campaign "
+                    "(config/campaigns/NAME.toml or a path) from its knowledge base, only "
+                    "the first N insertions when given (report JSON under the daemon's "
+                    "--out)"))
+      << one;
+  EXPECT_TRUE(ask(c, "help estop").find("\nOK-   served to every client") != std::string::npos);
+  EXPECT_EQ(ask(c, "help frobnicate"),
+            "ERR unknown-command 'frobnicate' is not a command; 'help' lists them");
+  EXPECT_TRUE(ask(c, "status").starts_with("OK clock=sim"));  // framing intact after help
+  // A pipe client prints every line of the reply and counts it as one reply.
+  const auto piped = console("help\nstatus\n");
+  EXPECT_EQ(piped.exit_code, 0) << piped.text();
+  ASSERT_EQ(piped.lines.size(), lines.size() + 1) << piped.text();
+  EXPECT_TRUE(piped.lines.back().starts_with("OK clock=sim")) << piped.text();
 
   const auto s = console("status\n");
   EXPECT_EQ(s.exit_code, 0) << s.text();
@@ -398,6 +453,47 @@ TEST_F(ConsoleEndToEnd, BackToBackJobsQueueAndAFailedJobExitsNonZero) {
   EXPECT_EQ(ask(a, "jobs queue off"), "OK jobs queue off: a job while another runs gets ERR busy");
   EXPECT_EQ(ask(a, "bias"), "ERR busy insert is running");
   EXPECT_EQ(ask(a, "stop"), "OK holding after the present step");
+}
+
+TEST_F(ConsoleEndToEnd, KbShowShowsTheKnowledgeBaseItsCategoriesAndChecksum) {
+  const std::string shown = reply_lines("kb show");
+  std::smatch m;
+  ASSERT_TRUE(
+      std::regex_search(shown, m,
+                        std::regex("OK kb pairs=([0-9]+) pkb=([0-9]+) learnt=0 categories=([0-9]+) "
+                                   "checksum=([0-9a-f]{16})\n")))
+      << shown;
+  const int pairs = std::stoi(m[1].str());
+  const int categories = std::stoi(m[3].str());
+  const std::string checksum = m[4].str();
+  EXPECT_EQ(m[1].str(), m[2].str());
+  EXPECT_EQ(std::to_string(pairs), field(status(), "kb"));
+  EXPECT_NE(shown.find("OK- file " +
+                       (rac::test::source_dir() / "config" / "kb" / "pkb_chamfered.csv").string()),
+            std::string::npos)
+      << shown;
+  EXPECT_NE(shown.find("OK- checksum fnv1a64 " + checksum), std::string::npos) << shown;
+  EXPECT_NE(shown.find("OK- as of start-up"), std::string::npos) << shown;
+  // One line per motion; the per-motion pairs and categories add up to the totals.
+  int motion_lines = 0, pair_sum = 0, category_sum = 0;
+  const std::regex motion(
+      "OK- motion \\S+ pairs ([0-9]+) \\(pkb [0-9]+, learnt 0\\) categories ([0-9]+)");
+  std::istringstream in(shown);
+  for (std::string line; std::getline(in, line);) {
+    std::smatch mm;
+    if (!std::regex_match(line, mm, motion)) continue;
+    ++motion_lines;
+    pair_sum += std::stoi(mm[1].str());
+    category_sum += std::stoi(mm[2].str());
+  }
+  EXPECT_EQ(motion_lines, 12) << shown;
+  EXPECT_EQ(pair_sum, pairs);
+  EXPECT_EQ(category_sum, categories);
+  // The checksum is the one a saved file of this knowledge base carries.
+  EXPECT_EQ(console("kb save shown.csv\n", "--wait-event kb").exit_code, 0);
+  EXPECT_NE(read_text(dir_ / "out" / "shown.csv").find("checksum,fnv1a64," + checksum),
+            std::string::npos);
+  EXPECT_NE(reply_lines("kb show").find("OK- as of the end of job kb"), std::string::npos);
 }
 
 TEST_F(ConsoleEndToEnd, SavesTheKnowledgeBaseToAFileThatLoadsAgain) {

@@ -5,6 +5,7 @@ target_link_libraries(rac_test_console_fixture PUBLIC rac_io_console rac_test_su
 
 rac_add_gtest(rac_test_console_protocol
   SOURCES test_line_protocol.cpp test_line_framer.cpp test_command_registry.cpp test_job_runner.cpp
+          test_command_completion.cpp
   LIBS rac_test_console_fixture LABELS "unit;concurrency")
 
 rac_add_gtest(rac_test_console_server

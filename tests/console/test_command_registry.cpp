@@ -38,12 +38,12 @@ TEST_F(CommandRegistryTest, UnknownCommandsAreNamed) {
 
 TEST_F(CommandRegistryTest, WrongArgumentCountsAreRefusedBeforeTheHandler) {
   EXPECT_EQ(wire(registry_, "place 1 2"),
-            "ERR bad-arguments place takes 3 argument(s), got 2; usage: place dx dy drz");
+            "ERR bad-arguments place takes 3 argument(s), got 2; usage: place <dx> <dy> <drz>");
   EXPECT_EQ(wire(registry_, "status now"),
             "ERR bad-arguments status takes 0 argument(s), got 1; usage: status");
   EXPECT_EQ(wire(registry_, "echo 1 2 3 4 5 6 7 8 9"),
-            "ERR bad-arguments echo takes 0..8 argument(s), got 9; usage: echo [word] [word] "
-            "[word] [word] [word] [word] [word] [word]");
+            "ERR bad-arguments echo takes 0..8 argument(s), got 9; usage: echo [<word>] "
+            "[<word>] [<word>] [<word>] [<word>] [<word>] [<word>] [<word>]");
   EXPECT_EQ(cell_.place_calls, 0);
 }
 
@@ -78,8 +78,8 @@ TEST_F(CommandRegistryTest, AThrowingHandlerBecomesErrFailed) {
 }
 
 TEST_F(CommandRegistryTest, UsageListsOptionalArgumentsInBrackets) {
-  EXPECT_EQ(CommandRegistry::usage(*registry_.find("place")), "place dx dy drz");
-  EXPECT_EQ(CommandRegistry::usage(*registry_.find("kb load")), "kb load FILE");
+  EXPECT_EQ(CommandRegistry::usage(*registry_.find("place")), "place <dx> <dy> <drz>");
+  EXPECT_EQ(CommandRegistry::usage(*registry_.find("kb load")), "kb load <FILE>");
   EXPECT_TRUE(registry_.is_group("kb"));
   EXPECT_FALSE(registry_.is_group("k"));
 }

@@ -101,19 +101,31 @@ TEST_F(ConsoleServerTest, RefusesBadQuotingAndTooManyWords) {
 }
 
 TEST_F(ConsoleServerTest, HelpListsEveryCommandWithItsUsage) {
-  const std::string help = ask(client_, "help");
-  for (const char* usage : {"status -- print the state", "place dx dy drz -- ", "kb load FILE -- ",
-                            "kb show -- ", "learn on|off|start|stop -- ", "subscribe [topic...]",
-                            "help [command]", "quit -- close this connection"}) {
+  // A multi-line reply: "OK- " lines, then one final OK line (line_protocol.hpp).
+  ASSERT_TRUE(client_.send_line("help"));
+  const std::string help = client_.read_reply().value_or("<closed>");
+  for (const char* usage :
+       {"OK- status                            print the state", "OK- place <dx> <dy> <drz>  ",
+        "OK- kb load <FILE>  ", "OK- kb show  ", "OK- learn <on|off|start|stop>  ",
+        "OK- subscribe [<topic>...]  ", "OK- help [<command>]  ",
+        "OK- quit                              close this connection"}) {
     EXPECT_NE(help.find(usage), std::string::npos) << usage << " in " << help;
   }
-  EXPECT_EQ(help.rfind("OK ", 0), 0u);
-  EXPECT_EQ(ask(client_, "help place"), "OK place dx dy drz -- reposition the peg [mm, mm, deg]");
-  EXPECT_EQ(ask(client_, "help kb"),
-            "OK kb load FILE -- load the knowledge base; kb save FILE -- save the knowledge base; "
-            "kb show -- summarise the knowledge base");
+  EXPECT_NE(help.find("\nOK 17 commands; 'help <command>' shows one"), std::string::npos) << help;
+  EXPECT_EQ(help.find("\nOK 17 commands"), help.rfind('\n')) << "the OK line ends the reply";
+  ASSERT_TRUE(client_.send_line("help place"));
+  EXPECT_EQ(client_.read_reply(),
+            "OK- usage: place <dx> <dy> <drz>\nOK-   reposition the peg [mm, mm, deg]\n"
+            "OK place <dx> <dy> <drz> -- reposition the peg [mm, mm, deg]");
+  ASSERT_TRUE(client_.send_line("help kb"));
+  EXPECT_EQ(client_.read_reply(),
+            "OK- kb load <FILE>                    load the knowledge base\n"
+            "OK- kb save <FILE>                    save the knowledge base\n"
+            "OK- kb show                           summarise the knowledge base\n"
+            "OK kb: 3 commands");
   EXPECT_EQ(ask(client_, "help nothing"),
             "ERR unknown-command 'nothing' is not a command; 'help' lists them");
+  EXPECT_EQ(ask(client_, "status"), "OK state=idle");  // the next reply is framed as before
 }
 
 TEST_F(ConsoleServerTest, QuitSaysByeAndCloses) {

@@ -132,6 +132,31 @@ TEST(RacConsoleInteractive, EditsLinesPrintsRepliesAndEventsAndKeepsHistory) {
   EXPECT_NE(all.find("subscribe"), std::string::npos) << all;
 }
 
+TEST(RacConsoleInteractive, TabCompletesCommandsSubcommandsAndArgumentChoicesNotFileNames) {
+  ServerUnderTest cell_server;
+  rac::test::TempDir home;
+  Terminal terminal;
+  const pid_t pid = spawn_on_terminal(terminal, cell_server.socket, home.path());
+  ASSERT_GT(pid, 0);
+  terminal.read_until("rac> ");
+  terminal.type("stat\t\r");  // one match: the command name is completed
+  EXPECT_NE(terminal.read_until("OK state=idle").find("OK state=idle"), std::string::npos)
+      << terminal.read_until("OK state=idle");
+  terminal.type("kb sh\t\r");  // a group's subcommand
+  EXPECT_NE(terminal.read_until("OK patterns=0").find("OK patterns=0"), std::string::npos)
+      << terminal.read_until("OK patterns=0");
+  terminal.type("learn sto\t\r");  // an argument the server lists as a choice
+  EXPECT_NE(terminal.read_until("OK learning stop").find("OK learning stop"), std::string::npos)
+      << terminal.read_until("OK learning stop");
+  // A word nothing completes stays as typed (no file name is put in).
+  terminal.type("/et\t\r");
+  EXPECT_NE(terminal.read_until("ERR unknown-command '/et'").find("ERR unknown-command '/et'"),
+            std::string::npos)
+      << terminal.read_until("ERR unknown-command '/et'");
+  terminal.type("\x04");
+  EXPECT_EQ(exit_status(pid), 0) << terminal.read_until("never");
+}
+
 TEST(RacConsoleInteractive, ExitsThreeWhenTheServerGoesAway) {
   auto cell_server = std::make_unique<ServerUnderTest>();
   rac::test::TempDir home;

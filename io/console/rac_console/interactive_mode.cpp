@@ -11,7 +11,9 @@
 #include <cstring>
 #include <string>
 #include <utility>
+#include <vector>
 
+#include "io/console/command_completion.hpp"
 #include "io/console/line_protocol.hpp"
 #include "io/console/rac_console/pipe_mode.hpp"
 
@@ -34,6 +36,34 @@ struct Interactive {
                            // arrived since the last Enter, so libedit's line is current
 };
 Interactive g_session;
+CommandCompletion g_completion;           // from the server's `help`, at start
+std::vector<std::string> g_words_before;  // the completed words left of the one typed
+std::vector<std::string> g_matches;
+
+// libedit asks for matches one at a time (state 0 first); each is malloc'ed for it to free.
+char* next_match(const char* text, int state) {
+  static std::size_t next = 0;
+  if (state == 0) {
+    g_matches = g_completion.complete(g_words_before, text);
+    next = 0;
+  }
+  if (next >= g_matches.size()) return nullptr;
+  return ::strdup(g_matches[next++].c_str());  // NOLINT(cppcoreguidelines-no-malloc): libedit frees
+}
+
+// Tab: commands, subcommands and argument choices of this server; never file names.
+char** complete_word(const char* text, int start, int /*end*/) {
+  rl_attempted_completion_over = 1;
+  const Tokens before = tokenise(std::string(rl_line_buffer, static_cast<std::size_t>(start)));
+  g_words_before = before.ok() ? before.words : std::vector<std::string>{};
+  return rl_completion_matches(text, next_match);
+}
+
+// The completion table: the server's own help (a multi-line reply), before the prompt shows.
+void load_completion(ClientConnection& connection) {
+  if (!connection.send_line("help")) return;
+  if (const auto reply = connection.read_reply()) g_completion.load_help(*reply);
+}
 
 std::string history_path() {
   const char* home = std::getenv("HOME");
@@ -106,6 +136,8 @@ void drain_server() {
 int run_interactive_mode(ClientConnection& connection) {
   g_session = Interactive{&connection};
   rl_getc_function = read_key;  // before any libedit call: the first one initialises libedit
+  rl_attempted_completion_function = complete_word;
+  load_completion(connection);
   const std::string history = history_path();
   using_history();
   stifle_history(kHistoryLines);

@@ -17,14 +17,25 @@
 
 namespace rac::cell {
 
-void ConsoleSession::record_job(std::string_view topic, std::string_view outcome) {
+bool ConsoleSession::record_job(std::string_view topic, std::string_view outcome) {
   // Only a job's end (done|failed|cancelled ...), not progress or control events.
-  if (!outcome.starts_with("done") && !outcome.starts_with("failed") &&
-      !outcome.starts_with("cancelled")) {
-    return;
-  }
+  const bool ran = outcome.starts_with("done") || outcome.starts_with("failed");
+  if (!ran && !outcome.starts_with("cancelled")) return false;
   std::lock_guard lock(mutex);
   last_job = std::string(topic) + " " + std::string(outcome);
+  return ran;
+}
+
+void refresh_kb_view(CellController& cell, ConsoleSession& s, std::string taken) {
+  std::filesystem::path file;
+  {
+    std::lock_guard lock(s.mutex);
+    file = s.kb_file;
+  }
+  KbView view = describe_knowledge_base(cell.nnc(), file);
+  std::lock_guard lock(s.mutex);
+  s.kb_view = std::move(view);
+  s.kb_view_taken = std::move(taken);
 }
 
 console::JobWait ConsoleSession::wait_for(console::ClientId client) {
@@ -186,9 +197,13 @@ CampaignReport run_console_campaign(CellController& cell, console::JobRunner& jo
 
 // The campaign job: start from the campaign's knowledge base, run, write the report like
 // `rac campaign` does (report.json and one trace CSV per insertion).
-std::string campaign_job(CellController& cell, console::JobRunner& jobs, const ConsoleCampaign& c,
-                         const std::stop_token& stop) {
+std::string campaign_job(CellController& cell, console::JobRunner& jobs, ConsoleSession& s,
+                         const ConsoleCampaign& c, const std::stop_token& stop) {
   cell.load_knowledge_base(c.kb);
+  {
+    std::lock_guard lock(s.mutex);
+    s.kb_file = c.kb;
+  }
   const CampaignReport report = run_console_campaign(cell, jobs, c.plan, stop);
   std::filesystem::create_directories(c.dir);
   const auto json = c.dir / "report.json";
@@ -224,7 +239,8 @@ Reply start_campaign(CellController& cell, console::JobRunner& jobs, ConsoleSess
   }
   Reply reply = console::start_job(
       jobs, "campaign",
-      [&cell, &jobs, c](std::stop_token stop) { return campaign_job(cell, jobs, c, stop); }, wait);
+      [&cell, &jobs, &s, c](std::stop_token stop) { return campaign_job(cell, jobs, s, c, stop); },
+      wait);
   if (!reply.ok) return reply;
   reply.text += " " + c.plan.name + ": " + std::to_string(c.plan.insertions.size()) +
                 " insertions from " + c.plan.kb + ", profile " + cell.profile().name;
@@ -317,7 +333,7 @@ void add_safety(console::CommandRegistry& reg, CellController& cell, console::Jo
 void add_learning(console::CommandRegistry& reg, CellController& cell, console::JobRunner& jobs,
                   ConsoleSession& s) {
   reg.add({"learn",
-           {{"state", console::one_of({"on", "off", "start", "stop"})}},
+           {console::choice("state", {"on", "off", "start", "stop"})},
            1,
            1,
            "learning state for the next insertion: on, off (PKB only), start (drop the EKB), stop",
@@ -328,8 +344,8 @@ void add_learning(console::CommandRegistry& reg, CellController& cell, console::
                        " from the next insertion");
            }});
   reg.add({"teach",
-           {{"motion", console::one_of({"X+", "X-", "Y+", "Y-", "Z+", "Z-", "Rx+", "Rx-", "Ry+",
-                                        "Ry-", "Rz+", "Rz-"})}},
+           {console::choice("motion", {"X+", "X-", "Y+", "Y-", "Z+", "Z-", "Rx+", "Rx-", "Ry+",
+                                       "Ry-", "Rz+", "Rz-"})},
            1,
            1,
            "record the present steady pattern with this motion (a primitive pair)",
@@ -360,14 +376,16 @@ void add_learning(console::CommandRegistry& reg, CellController& cell, console::
              }
              return console::start_job(
                  jobs, "kb",
-                 [&cell, file, name = c.args[0]](std::stop_token) {
+                 [&cell, &s, file, name = c.args[0]](std::stop_token) {
                    cell.load_knowledge_base(file);
+                   std::lock_guard lock(s.mutex);
+                   s.kb_file = file;
                    return "loaded " + name;
                  },
                  s.wait_for(c.client));
            }});
   reg.add({"kb save",
-           {{"file", console::non_empty()}, {"--force", console::one_of({"--force"})}},
+           {{"file", console::non_empty()}, console::choice("--force", {"--force"})},
            1,
            2,
            "save the knowledge base into the KB directory (atomic; --force replaces a non-KB file)",
@@ -387,8 +405,16 @@ void add_learning(console::CommandRegistry& reg, CellController& cell, console::
                  },
                  s.wait_for(c.client));
            }});
-  reg.add_simple("kb show", "knowledge base size, PKB and learnt pairs",
-                 [&](const CommandCall&) { return ok(cell.status_line()); });
+  reg.add_simple(
+      "kb show", "the knowledge base: file, pairs (PKB, learnt), categories per motion, checksum",
+      [&](const CommandCall&) {
+        const std::string running = jobs.running_topic();
+        std::lock_guard lock(s.mutex);
+        auto lines = s.kb_view.lines;
+        lines.push_back("as of " + s.kb_view_taken +
+                        (running.empty() ? "" : "; " + running + " runs and may change it"));
+        return Reply::multiline(std::move(lines), s.kb_view.last);
+      });
 }
 
 void add_motion(console::CommandRegistry& reg, CellController& cell, console::JobRunner& jobs,
@@ -472,27 +498,27 @@ void add_motion(console::CommandRegistry& reg, CellController& cell, console::Jo
 }
 
 void add_params(console::CommandRegistry& reg, CellController& cell, ConsoleSession& s) {
-  reg.add(
-      {"get",
-       {{"param", console::one_of({"learning", "parts", "offset", "max_steps", "end_depth_mm"})}},
-       1,
-       1,
-       "read a run-time parameter",
-       [&](const CommandCall& c) {
-         std::lock_guard lock(s.mutex);
-         const auto& p = c.args[0];
-         if (p == "learning") return ok("learning " + std::string(nnc::to_string(cell.learning())));
-         if (p == "parts") return ok("parts " + s.parts);
-         if (p == "offset") {
-           char buf[96];
-           std::snprintf(buf, sizeof buf, "offset %.3f %.3f %.3f", s.offset[0], s.offset[1],
-                         s.offset[2]);
-           return ok(buf);
-         }
-         return ok(p + " " + cell.get_param(p));
-       }});
+  reg.add({"get",
+           {console::choice("param", {"learning", "parts", "offset", "max_steps", "end_depth_mm"})},
+           1,
+           1,
+           "read a run-time parameter",
+           [&](const CommandCall& c) {
+             std::lock_guard lock(s.mutex);
+             const auto& p = c.args[0];
+             if (p == "learning")
+               return ok("learning " + std::string(nnc::to_string(cell.learning())));
+             if (p == "parts") return ok("parts " + s.parts);
+             if (p == "offset") {
+               char buf[96];
+               std::snprintf(buf, sizeof buf, "offset %.3f %.3f %.3f", s.offset[0], s.offset[1],
+                             s.offset[2]);
+               return ok(buf);
+             }
+             return ok(p + " " + cell.get_param(p));
+           }});
   reg.add({"set",
-           {{"param", console::one_of({"max_steps", "end_depth_mm"})},
+           {console::choice("param", {"max_steps", "end_depth_mm"}),
             {"value", console::number_in(0.5, 100000)}},
            2,
            2,
@@ -518,7 +544,7 @@ void add_jobs(console::CommandRegistry& reg, console::JobRunner& jobs, ConsoleSe
                    return ok(out);
                  });
   reg.add({"jobs queue",
-           {{"on|off", console::one_of({"on", "off"})}},
+           {console::choice("on|off", {"on", "off"})},
            1,
            1,
            "this connection's jobs wait behind a running one (on, the default) or are refused "

@@ -15,6 +15,7 @@
 
 #include "io/console/command_registry.hpp"
 #include "io/console/job_runner.hpp"
+#include "rt/cell/app/console_kb.hpp"
 #include "rt/cell/campaign/display_units.hpp"
 #include "rt/cell/controller/cell_controller.hpp"
 
@@ -36,12 +37,22 @@ struct ConsoleSession {
 
   std::set<console::ClientId> refuse_when_busy;  // `jobs queue off`: ERR busy, not a queue
   std::optional<console::ClientId> controller;   // console_control.hpp: who holds control
+  std::filesystem::path
+      kb_file;     // the knowledge base file loaded last (start-up, kb load, campaign)
+  KbView kb_view;  // `kb show`, taken on the job thread (console_kb.hpp)
+  std::string kb_view_taken = "never";
 
-  /// The JobRunner's publish hook calls this with every job's end ("done ..." / "failed ...").
-  void record_job(std::string_view topic, std::string_view outcome);
+  /// The JobRunner's publish hook calls this with every event; it keeps a job's end ("done ...",
+  /// "failed ...", "cancelled ...") for `result`. @return true for a job that ran to its end
+  /// (done or failed: published on the job's thread, with no job running).
+  bool record_job(std::string_view topic, std::string_view outcome);
   /// Whether `client`'s jobs queue behind a running one (the default) or are refused.
   [[nodiscard]] console::JobWait wait_for(console::ClientId client);
 };
+
+/// Takes `kb show`'s view of the cell's knowledge base. The job thread with no job running
+/// (the publish hook, when record_job() returned true) or before the console starts.
+void refresh_kb_view(CellController& cell, ConsoleSession& session, std::string taken);
 
 /// Registers every operator command on `registry`.
 void register_console_commands(console::CommandRegistry& registry, CellController& cell,

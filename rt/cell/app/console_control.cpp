@@ -114,7 +114,7 @@ void add_control_commands(console::CommandRegistry& reg, CellController& cell,
                                                       : std::string("control free"));
                  });
   reg.add({"acknowledge",
-           {{"estop", console::one_of({"estop"})}},
+           {console::choice("cause", {"estop"})},
            1,
            1,
            "clear the operator's e-stop (and any other cause that is gone): only the client "

@@ -71,7 +71,7 @@ void register_query_commands(console::CommandRegistry& reg, CellController& cell
                    return Reply::success(std::string(safety_status(cell.safety().active_mask())));
                  });
   reg.add({.name = "wrench",
-           .args = {{"units", console::one_of({"lb", "si"})}},
+           .args = {console::choice("units", {"lb", "si"})},
            .min_args = 0,
            .max_args = 1,
            .summary =

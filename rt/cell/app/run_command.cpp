@@ -157,10 +157,14 @@ int RunCommand::run() {
     session.out_dir = out_dir_;
     session.kb_dir = out_dir_;  // where the EKB is saved: the console's KB directory
     session.units = parse_units(units_);
-    console::JobRunner jobs([&server, &session](std::string_view topic, std::string_view text) {
-      session.record_job(topic, text);
-      if (server) server->publish_event(topic, text);
-    });
+    session.kb_file = config_dir / config.nnc.kb;
+    refresh_kb_view(cell, session, "start-up");
+    console::JobRunner jobs(
+        [&server, &session, &cell](std::string_view topic, std::string_view text) {
+          if (session.record_job(topic, text))
+            refresh_kb_view(cell, session, "the end of job " + std::string(topic));
+          if (server) server->publish_event(topic, text);
+        });
     console::CommandRegistry registry;
     register_console_commands(registry, cell, jobs, session);
     // A client that disconnects gives control up; the cell stays as it is (console_control.hpp).
