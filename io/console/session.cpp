@@ -191,7 +191,9 @@ bool Session::on_line(const FramedLine& line) {
   sent_line_ = true;
   last_line_ = rt::real_clock().now();
   const auto reply = answer(line);
-  if (reply) deliver(format_reply(*reply));
+  if (reply) {
+    for (const auto& out : format_reply_lines(*reply)) deliver(out);
+  }
   // Before authentication the only acceptable line is "auth <token>": a bad one ends it.
   if (!authenticated_ && reply && !reply->ok) close_after_flush();
   return !closing_ && !closed_;
@@ -332,6 +334,7 @@ void Session::close(std::string_view why) {
   closing_ = true;
   close_socket();
   core_.log("console: client " + std::to_string(id_) + " (" + peer_ + ") " + std::string(why));
+  if (core_.config.on_disconnect) core_.config.on_disconnect(id_);
   core_.remove(id_);  // may drop the last owner but one: a handler's copy keeps us alive
 }
 

@@ -9,7 +9,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <memory>
@@ -156,6 +158,8 @@ class ConsoleEndToEnd : public ::testing::Test {
   }
 
   std::string status() { return reply("status"); }
+  /// Every line of the reply to one command, joined with '\n'.
+  std::string reply_lines(const std::string& command) { return console(command + "\n").text(); }
   // The status without the thread placement fields: which CPU an unpinned thread ran on last is
   // the kernel's business from one moment to the next, not the cell's state.
   std::string cell_status() {
@@ -225,18 +229,70 @@ TEST_F(ConsoleEndToEnd, GreetsListsEveryCommandAndReportsStatus) {
   ASSERT_TRUE(banner);
   EXPECT_TRUE(banner->starts_with("RAC rac console protocol 1")) << *banner;
 
+  // help is a multi-line reply: one "OK- usage  summary" line per command, then a final OK line.
   const std::string help = ask(c, "help");
-  ASSERT_TRUE(help.starts_with("OK ")) << help;
-  for (const char* command : {"status ",     "result ",         "bias ",
-                              "learn state", "kb load file",    "kb save file [--force]",
-                              "kb show ",    "teach motion",    "place dx dy drz",
-                              "parts name",  "insert ",         "campaign file [insertions]",
-                              "stop ",       "estop ",          "reset ",
-                              "get param",   "set param value", "latency ",
-                              "faults ",     "inject spec",     "quit "}) {
-    EXPECT_NE(help.find(command), std::string::npos) << command << " missing from: " << help;
+  std::vector<std::string> lines;
+  std::istringstream split(help);
+  for (std::string line; std::getline(split, line);) lines.push_back(line);
+  ASSERT_GT(lines.size(), 30u) << help;
+  for (std::size_t i = 0; i + 1 < lines.size(); ++i) {
+    EXPECT_TRUE(lines[i].starts_with("OK- ")) << lines[i];
+    EXPECT_LT(lines[i].size(), 240u) << "readable lines: " << lines[i];
   }
-  EXPECT_NE(ask(c, "help campaign").find("first N insertions"), std::string::npos);
+  EXPECT_EQ(lines.back(),
+            "OK " + std::to_string(lines.size() - 1) + " commands; 'help <command>' shows one");
+  for (const char* usage : {"status",
+                            "result",
+                            "bias",
+                            "learn on|off|start|stop",
+                            "kb load <file>",
+                            "kb save <file> [--force]",
+                            "kb show",
+                            "teach X+|X-|Y+|Y-|Z+|Z-|Rx+|Rx-|Ry+|Ry-|Rz+|Rz-",
+                            "place <dx> <dy> <drz>",
+                            "parts <name>",
+                            "insert",
+                            "campaign <file> [<insertions>]",
+                            "stop",
+                            "estop",
+                            "reset",
+                            "get learning|parts|offset|max_steps|end_depth_mm",
+                            "set max_steps|end_depth_mm <value>",
+                            "latency",
+                            "faults",
+                            "inject <spec>",
+                            "robotmode",
+                            "safetystatus",
+                            "wrench [lb|si]",
+                            "control take",
+                            "acknowledge estop",
+                            "jobs queue on|off",
+                            "help [<command>]",
+                            "quit"}) {
+    const bool listed = std::any_of(lines.begin(), lines.end(), [&](const std::string& l) {
+      return l.starts_with("OK- " + std::string(usage) + "  ");
+    });
+    EXPECT_TRUE(listed) << usage << " missing from:\n" << help;
+  }
+  const std::string one = ask(c, "help campaign");
+  EXPECT_TRUE(one.starts_with("OK- usage: campaign <file> [<insertions>]\nOK-   run a campaign"))
+      << one;
+  EXPECT_NE(one.find("first N insertions"), std::string::npos) << one;
+  EXPECT_TRUE(
+      one.ends_with("\nOK campaign <file> [<insertions>] -- run a campaign "
+                    "(config/campaigns/NAME.toml or a path) from its knowledge base, only "
+                    "the first N insertions when given (report JSON under the daemon's "
+                    "--out)"))
+      << one;
+  EXPECT_TRUE(ask(c, "help estop").find("\nOK-   served to every client") != std::string::npos);
+  EXPECT_EQ(ask(c, "help frobnicate"),
+            "ERR unknown-command 'frobnicate' is not a command; 'help' lists them");
+  EXPECT_TRUE(ask(c, "status").starts_with("OK clock=sim"));  // framing intact after help
+  // A pipe client prints every line of the reply and counts it as one reply.
+  const auto piped = console("help\nstatus\n");
+  EXPECT_EQ(piped.exit_code, 0) << piped.text();
+  ASSERT_EQ(piped.lines.size(), lines.size() + 1) << piped.text();
+  EXPECT_TRUE(piped.lines.back().starts_with("OK clock=sim")) << piped.text();
 
   const auto s = console("status\n");
   EXPECT_EQ(s.exit_code, 0) << s.text();
@@ -270,8 +326,11 @@ TEST_F(ConsoleEndToEnd, PlacesThePegAndRunsOneInsertionAsAJob) {
   EXPECT_EQ(field(idle, "safety"), "none") << idle;
 
   const std::string event = next_event(watcher, "insert");
-  EXPECT_TRUE(event.starts_with("EVENT insert done insertion 1 result=")) << event;
   const std::string result = field(event, "result");
+  // A job's end says done when the insertion succeeded, failed when it did not.
+  EXPECT_TRUE(event.starts_with(result == "ok" ? "EVENT insert done insertion 1 result="
+                                               : "EVENT insert failed insertion 1 result="))
+      << event;
   EXPECT_TRUE(kResults.count(result)) << event;
   EXPECT_GT(number_after(event, "motions"), 10) << event;  // it descended to the part at least
   EXPECT_GT(std::stod(field(event, "depth_mm")), 0.0) << event;
@@ -287,6 +346,8 @@ TEST_F(ConsoleEndToEnd, DrivesTheFirstInsertionsOfACampaignAndWritesItsReport) {
 
   // Short insertions keep the test fast: the step limit applies to the campaign's insertions.
   EXPECT_EQ(reply("set max_steps 20"), "OK max_steps 20");
+  auto watcher = connect();  // per-insertion and progress events, as a live view would take them
+  EXPECT_EQ(ask(watcher, "subscribe insertion progress"), "OK subscribed to insertion progress");
   const auto run = console("campaign circular-chamfered 2\n", "--wait-event campaign");
   ASSERT_EQ(run.exit_code, 0) << run.text() << daemon_->log();
   ASSERT_EQ(run.lines.size(), 2u) << run.text();
@@ -326,6 +387,113 @@ TEST_F(ConsoleEndToEnd, DrivesTheFirstInsertionsOfACampaignAndWritesItsReport) {
   EXPECT_EQ(j["summary"]["groups"][0]["insertions"], 2);
   EXPECT_TRUE(std::filesystem::exists(report_file.parent_path() / "traces" / "insertion-002.csv"));
   EXPECT_EQ(field(status(), "job"), "none");
+
+  // Each insertion's event, then the campaign's progress, in order; the same results as the
+  // report's.
+  int ok_so_far = 0;
+  for (int k = 1; k <= 2; ++k) {
+    const std::string ins = watcher.read_line().value_or("(closed)");
+    ASSERT_TRUE(ins.starts_with("EVENT insertion job=campaign campaign=circular-chamfered "))
+        << ins;
+    EXPECT_EQ(field(ins, "index"), std::to_string(k)) << ins;
+    EXPECT_EQ(field(ins, "of"), "2") << ins;
+    EXPECT_EQ(field(ins, "ran"), "yes") << ins;
+    const auto& in_report = j["insertions"][k - 1];
+    EXPECT_EQ(field(ins, "result"), in_report["result"].get<std::string>()) << ins;
+    EXPECT_EQ(field(ins, "motions"), std::to_string(in_report["total_motions"].get<int>())) << ins;
+    ok_so_far += field(ins, "result") == "ok";
+    const std::string progress = watcher.read_line().value_or("(closed)");
+    EXPECT_EQ(progress, "EVENT progress job=campaign campaign=circular-chamfered done=" +
+                            std::to_string(k) + " of=2 ok=" + std::to_string(ok_so_far) +
+                            " failed=" + std::to_string(k - ok_so_far));
+  }
+}
+
+TEST_F(ConsoleEndToEnd, BackToBackJobsQueueAndAFailedJobExitsNonZero) {
+  // Two steps cannot reach the hole: each insertion ends at the step limit, a failed job.
+  EXPECT_EQ(reply("set max_steps 2"), "OK max_steps 2");
+  const auto run = console("insert\ninsert\n", "--wait-event insert");
+  EXPECT_EQ(run.exit_code, 1) << run.text();
+  ASSERT_GE(run.lines.size(), 4u) << run.text();
+  EXPECT_EQ(run.lines[0], "OK started insert");
+  EXPECT_TRUE(std::regex_match(
+      run.lines[1],
+      std::regex("OK (started insert|queued insert \\(1 ahead; insert is running\\))")))
+      << run.text();
+  int failed = 0;
+  for (const auto& line : run.lines) {
+    if (line.starts_with("EVENT insert failed insertion ")) {
+      EXPECT_EQ(field(line, "result"), "timeout") << line;
+      ++failed;
+    }
+  }
+  EXPECT_EQ(failed, 2) << "it waited for both queued jobs: " << run.text();
+
+  // A job that succeeds exits 0.
+  const auto bias = console("bias\n", "--wait-event bias");
+  EXPECT_EQ(bias.exit_code, 0) << bias.text();
+  EXPECT_EQ(bias.lines.back(), "EVENT bias done biased") << bias.text();
+  // A refused command starts nothing to wait for: no hang, exit 1.
+  const auto refused = console("campaign no-such-campaign\n", "--wait-event campaign");
+  EXPECT_EQ(refused.exit_code, 1) << refused.text();
+
+  // The queue is bounded; a client that asks not to wait is refused at once.
+  auto a = connect();
+  EXPECT_EQ(ask(a, "set max_steps 200"), "OK max_steps 200");
+  EXPECT_EQ(ask(a, "insert"), "OK started insert");
+  for (int k = 1; k <= 8; ++k) {
+    EXPECT_TRUE(ask(a, "bias").starts_with("OK queued bias (" + std::to_string(k) + " ahead"));
+  }
+  EXPECT_EQ(ask(a, "bias"), "ERR busy insert is running and 8 jobs wait (the queue's limit)");
+  EXPECT_EQ(ask(a, "jobs show"),
+            "OK running=insert waiting=8 limit=8 bias bias bias bias bias bias bias bias");
+  EXPECT_EQ(ask(a, "subscribe bias"), "OK subscribed to bias");
+  EXPECT_EQ(ask(a, "jobs cancel"), "OK cancelled 8 waiting job(s)");
+  EXPECT_EQ(next_event(a, "bias"), "EVENT bias cancelled by 'jobs cancel'");
+  EXPECT_EQ(ask(a, "jobs queue off"), "OK jobs queue off: a job while another runs gets ERR busy");
+  EXPECT_EQ(ask(a, "bias"), "ERR busy insert is running");
+  EXPECT_EQ(ask(a, "stop"), "OK holding after the present step");
+}
+
+TEST_F(ConsoleEndToEnd, KbShowShowsTheKnowledgeBaseItsCategoriesAndChecksum) {
+  const std::string shown = reply_lines("kb show");
+  std::smatch m;
+  ASSERT_TRUE(
+      std::regex_search(shown, m,
+                        std::regex("OK kb pairs=([0-9]+) pkb=([0-9]+) learnt=0 categories=([0-9]+) "
+                                   "checksum=([0-9a-f]{16})\n")))
+      << shown;
+  const int pairs = std::stoi(m[1].str());
+  const int categories = std::stoi(m[3].str());
+  const std::string checksum = m[4].str();
+  EXPECT_EQ(m[1].str(), m[2].str());
+  EXPECT_EQ(std::to_string(pairs), field(status(), "kb"));
+  EXPECT_NE(shown.find("OK- file " +
+                       (rac::test::source_dir() / "config" / "kb" / "pkb_chamfered.csv").string()),
+            std::string::npos)
+      << shown;
+  EXPECT_NE(shown.find("OK- checksum fnv1a64 " + checksum), std::string::npos) << shown;
+  EXPECT_NE(shown.find("OK- as of start-up"), std::string::npos) << shown;
+  // One line per motion; the per-motion pairs and categories add up to the totals.
+  int motion_lines = 0, pair_sum = 0, category_sum = 0;
+  const std::regex motion(
+      "OK- motion \\S+ pairs ([0-9]+) \\(pkb [0-9]+, learnt 0\\) categories ([0-9]+)");
+  std::istringstream in(shown);
+  for (std::string line; std::getline(in, line);) {
+    std::smatch mm;
+    if (!std::regex_match(line, mm, motion)) continue;
+    ++motion_lines;
+    pair_sum += std::stoi(mm[1].str());
+    category_sum += std::stoi(mm[2].str());
+  }
+  EXPECT_EQ(motion_lines, 12) << shown;
+  EXPECT_EQ(pair_sum, pairs);
+  EXPECT_EQ(category_sum, categories);
+  // The checksum is the one a saved file of this knowledge base carries.
+  EXPECT_EQ(console("kb save shown.csv\n", "--wait-event kb").exit_code, 0);
+  EXPECT_NE(read_text(dir_ / "out" / "shown.csv").find("checksum,fnv1a64," + checksum),
+            std::string::npos);
+  EXPECT_NE(reply_lines("kb show").find("OK- as of the end of job kb"), std::string::npos);
 }
 
 TEST_F(ConsoleEndToEnd, SavesTheKnowledgeBaseToAFileThatLoadsAgain) {
@@ -344,21 +512,132 @@ TEST_F(ConsoleEndToEnd, SavesTheKnowledgeBaseToAFileThatLoadsAgain) {
   EXPECT_TRUE(reply("kb load missing.csv").starts_with("ERR bad-arguments kb load: no file "));
 }
 
+TEST_F(ConsoleEndToEnd, AnswersOneWordStateQueriesAndThePresentWrench) {
+  EXPECT_EQ(reply("robotmode"), "OK IDLE");
+  EXPECT_EQ(reply("safetystatus"), "OK NORMAL");
+  const std::regex lb(
+      "OK fx=(-?[0-9]+\\.[0-9]{3}) fy=\\S+ fz=\\S+ mx=\\S+ my=\\S+ mz=\\S+ force_unit=lb "
+      "moment_unit=lb_in flags=0x[0-9a-f]+ seq=([0-9]+) t=\\S+ flag_words=.+");
+  const std::string first = reply("wrench");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_match(first, m, lb)) << first;
+  EXPECT_LT(std::abs(std::stod(m[1].str())), 15.0) << first;  // free space, under the limit
+  EXPECT_GT(std::stoull(m[2].str()), 0u) << first;  // a real sample, not the empty initial one
+  const std::string si = reply("wrench si");
+  EXPECT_TRUE(std::regex_match(
+      si, std::regex("OK fx=\\S+ fy=\\S+ fz=\\S+ mx=\\S+ my=\\S+ mz=\\S+ force_unit=N "
+                     "moment_unit=N_m flags=.*")))
+      << si;
+  EXPECT_TRUE(reply("wrench kg").starts_with("ERR bad-arguments ")) << "units are lb or si";
+
+  EXPECT_EQ(reply("stop"), "OK holding after the present step");
+  EXPECT_EQ(reply("safetystatus"), "OK OPERATOR_STOP");
+  EXPECT_EQ(reply("estop"), "OK safe state");
+  EXPECT_EQ(reply("safetystatus"), "OK EMERGENCY_STOP");  // the most severe of the two
+  EXPECT_EQ(reply("robotmode"), "OK IDLE");
+}
+
+TEST_F(ConsoleEndToEnd, StatusAndGetLearningReadOneField) {
+  EXPECT_EQ(field(status(), "learning"), "ON");
+  for (const std::string state : {"OFF", "START", "STOP", "ON"}) {
+    std::string lower = state;
+    for (auto& ch : lower) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    EXPECT_EQ(reply("learn " + lower), "OK learning " + state + " from the next insertion");
+    EXPECT_EQ(reply("get learning"), "OK learning " + state);
+    EXPECT_EQ(field(status(), "learning"), state);
+  }
+}
+
 TEST_F(ConsoleEndToEnd, EStopRefusesMotionUntilReset) {
   EXPECT_EQ(reply("estop"), "OK safe state");
-  const std::string held = status();
+  const std::string held = cell_status();
   EXPECT_EQ(field(held, "safety"), "estop") << held;
   EXPECT_EQ(reply("insert"),
             "ERR not-allowed safe state (estop): no motion until 'reset' clears it");
   EXPECT_TRUE(
       reply("campaign circular-chamfered 1").starts_with("ERR not-allowed safe state (estop)"));
-  EXPECT_EQ(status(), held);  // nothing started
+  EXPECT_EQ(cell_status(), held);  // nothing started
   EXPECT_NE(reply("faults").find("safety estop"), std::string::npos);
 
+  // A plain reset leaves the e-stop: it needs the controlling client's acknowledgement.
   EXPECT_EQ(reply("reset"), "OK started reset");
+  EXPECT_EQ(field(wait_idle(), "safety"), "estop");
+  EXPECT_EQ(reply("result"),
+            "OK reset failed cleared; still active estop (the e-stop needs 'acknowledge estop' "
+            "from the client holding control)");
+  EXPECT_EQ(reply("acknowledge estop"),
+            "ERR not-allowed an e-stop is acknowledged only by the client holding control: send "
+            "'control take' first");
+  const auto ack = console("control take\nacknowledge estop\n", "--wait-event reset");
+  EXPECT_EQ(ack.exit_code, 0) << ack.text();
   const std::string after = wait_idle();
-  EXPECT_EQ(reply("result"), "OK reset done cleared estop; still active");
+  EXPECT_EQ(reply("result"), "OK reset done acknowledged estop; cleared estop; still active");
   EXPECT_EQ(field(after, "safety"), "none") << after;
+  EXPECT_EQ(reply("acknowledge estop"),
+            "ERR not-allowed an e-stop is acknowledged only by the client holding control: send "
+            "'control take' first");
+}
+
+TEST_F(ConsoleEndToEnd, OneClientHoldsControlTheOthersAreReadOnlyAndADisconnectFreesIt) {
+  auto a = connect();
+  auto b = connect();
+  EXPECT_EQ(ask(b, "subscribe control"), "OK subscribed to control");
+  EXPECT_EQ(ask(a, "control show"), "OK control free");
+  const std::string taken = ask(a, "control take");
+  ASSERT_TRUE(std::regex_match(taken, std::regex("OK control taken: client ([0-9]+); the other "
+                                                 "clients are read-only")))
+      << taken;
+  const std::string a_id =
+      taken.substr(std::string("OK control taken: client ").size(),
+                   taken.find(';') - std::string("OK control taken: client ").size());
+  EXPECT_EQ(next_event(b, "control"), "EVENT control taken by client " + a_id);
+  EXPECT_EQ(ask(a, "control show"), "OK control client " + a_id + " (you)");
+  EXPECT_EQ(ask(b, "control show"), "OK control client " + a_id);
+
+  // B reads, and is refused everything that changes the cell, with the reason; nothing changes.
+  const std::string before = cell_status();
+  const std::string read_only = "ERR not-allowed read-only: client " + a_id +
+                                " holds control (it sends 'control release' or disconnects; then "
+                                "'control take')";
+  for (const char* change :
+       {"insert", "place 1 1 0", "learn off", "set max_steps 5", "reset", "kb save b.csv",
+        "campaign circular-chamfered 1", "bias", "jobs cancel",
+        "inject nnc-stall@insertion=1,step=2:50ms", "parts circular-chamfered"}) {
+    EXPECT_EQ(ask(b, change), read_only) << change;
+  }
+  EXPECT_EQ(ask(b, "control take"), "ERR not-allowed client " + a_id +
+                                        " holds control; it must 'control release' or disconnect "
+                                        "first");
+  EXPECT_EQ(ask(b, "control release"),
+            "ERR not-allowed you do not hold control; client " + a_id + " does");
+  EXPECT_TRUE(ask(b, "status").starts_with("OK clock=sim"));
+  EXPECT_EQ(ask(b, "get learning"), "OK learning ON");
+  EXPECT_EQ(cell_status(), before);
+
+  // Anyone may stop the cell; only the controlling client acknowledges the e-stop.
+  EXPECT_EQ(ask(b, "estop"), "OK safe state");
+  EXPECT_EQ(ask(b, "acknowledge estop"), "ERR not-allowed read-only: client " + a_id +
+                                             " holds control, and only it acknowledges the e-stop");
+
+  // A goes away: control is free, the cell stays in its safe state.
+  EXPECT_EQ(ask(a, "quit"), "OK bye");
+  EXPECT_EQ(next_event(b, "control"),
+            "EVENT control free: client " + a_id + " disconnected; the cell stays as it is");
+  EXPECT_EQ(ask(b, "safetystatus"), "OK EMERGENCY_STOP");
+  EXPECT_EQ(ask(b, "control show"), "OK control free");
+  EXPECT_EQ(ask(b, "acknowledge estop"),
+            "ERR not-allowed an e-stop is acknowledged only by the client holding control: send "
+            "'control take' first");
+  EXPECT_TRUE(ask(b, "control take").starts_with("OK control taken: client "));
+  EXPECT_EQ(ask(b, "subscribe reset"), "OK subscribed to control reset");
+  EXPECT_EQ(ask(b, "acknowledge estop"), "OK started reset");
+  EXPECT_EQ(next_event(b, "reset"),
+            "EVENT reset done acknowledged estop; cleared estop; still active");
+  EXPECT_EQ(ask(b, "safetystatus"), "OK NORMAL");
+  EXPECT_EQ(ask(b, "control release"), "OK control released");
+  EXPECT_EQ(ask(b, "acknowledge estop"),
+            "ERR not-allowed an e-stop is acknowledged only by the "
+            "client holding control: send 'control take' first");
 }
 
 TEST_F(ConsoleEndToEnd, EStopDuringACampaignHoldsTheCellAndTheRestIsNotRun) {
@@ -387,7 +666,7 @@ TEST_F(ConsoleEndToEnd, EStopDuringACampaignHoldsTheCellAndTheRestIsNotRun) {
   EXPECT_EQ(j["insertions"][1]["total_motions"], 0);
   EXPECT_EQ(j["insertions"][1]["comment"],
             "not run: operator stop (estop): the cell holds until 'reset'");
-  EXPECT_EQ(reply("reset"), "OK started reset");
+  EXPECT_EQ(console("control take\nacknowledge estop\n", "--wait-event reset").exit_code, 0);
   EXPECT_EQ(field(wait_idle(), "safety"), "none");
 }
 
@@ -440,6 +719,8 @@ TEST_F(ConsoleEndToEnd, ServesTwoClientsAtOnceAndQuitClosesOnlyOne) {
   // While A's insertion runs, B is served at once and sees it.
   const std::string during = ask(b, "status");
   EXPECT_EQ(field(during, "job"), "insert") << during;
+  EXPECT_EQ(ask(b, "robotmode"), "OK RUNNING");
+  EXPECT_EQ(ask(b, "jobs queue off"), "OK jobs queue off: a job while another runs gets ERR busy");
   EXPECT_EQ(ask(b, "insert"), "ERR busy insert is running");
   EXPECT_EQ(ask(b, "campaign circular-chamfered 1"), "ERR busy insert is running");
   EXPECT_EQ(ask(b, "kb save x.csv"), "ERR busy insert is running");
@@ -448,7 +729,9 @@ TEST_F(ConsoleEndToEnd, ServesTwoClientsAtOnceAndQuitClosesOnlyOne) {
   EXPECT_FALSE(b.read_line().has_value());  // B's connection is closed
 
   const std::string event = next_event(a, "insert");
-  EXPECT_TRUE(event.starts_with("EVENT insert done insertion 1 result=")) << event;
+  EXPECT_TRUE(
+      std::regex_search(event, std::regex("^EVENT insert (done|failed) insertion 1 result=")))
+      << event;
   EXPECT_TRUE(ask(a, "status").starts_with("OK clock=sim"));  // A is still served
   EXPECT_EQ(ask(a, "quit"), "OK bye");
   EXPECT_FALSE(a.read_line().has_value());

@@ -6,6 +6,8 @@
 #include <set>
 
 #include "nnc/motion.hpp"
+#include "rt/cell/app/console_control.hpp"
+#include "rt/cell/app/console_queries.hpp"
 #include "rt/cell/app/record_commands.hpp"
 #include "rt/cell/campaign/campaign_plan.hpp"
 #include "rt/cell/campaign/campaign_report.hpp"
@@ -16,9 +18,30 @@
 
 namespace rac::cell {
 
-void ConsoleSession::record_job(std::string_view topic, std::string_view outcome) {
+bool ConsoleSession::record_job(std::string_view topic, std::string_view outcome) {
+  // Only a job's end (done|failed|cancelled ...), not progress or control events.
+  const bool ran = outcome.starts_with("done") || outcome.starts_with("failed");
+  if (!ran && !outcome.starts_with("cancelled")) return false;
   std::lock_guard lock(mutex);
   last_job = std::string(topic) + " " + std::string(outcome);
+  return ran;
+}
+
+void refresh_kb_view(CellController& cell, ConsoleSession& s, std::string taken) {
+  std::filesystem::path file;
+  {
+    std::lock_guard lock(s.mutex);
+    file = s.kb_file;
+  }
+  KbView view = describe_knowledge_base(cell.nnc(), file);
+  std::lock_guard lock(s.mutex);
+  s.kb_view = std::move(view);
+  s.kb_view_taken = std::move(taken);
+}
+
+console::JobWait ConsoleSession::wait_for(console::ClientId client) {
+  std::lock_guard lock(mutex);
+  return refuse_when_busy.contains(client) ? console::JobWait::kRefuse : console::JobWait::kQueue;
 }
 
 namespace {
@@ -37,6 +60,28 @@ std::string insertion_summary(const InsertionReport& r) {
                 r.index, r.result.c_str(), r.total_motions, r.alignment_motions,
                 r.exploration_motions, r.new_patterns, r.depth_mm, r.max_force_lb);
   return buf;
+}
+
+// "EVENT insertion job=campaign campaign=NAME index=1 of=2 result=ok ..." after every insertion
+// a console job runs (or, held, does not run: ran=no): key=value words a script can split.
+void publish_insertion(console::JobRunner& jobs, const InsertionReport& r, std::string_view job,
+                       std::string_view campaign, std::size_t of, bool ran) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf,
+                " index=%d of=%zu ran=%s result=%s motions=%d new_patterns=%d depth_mm=%.2f "
+                "max_force_lb=%.2f",
+                r.index, of, ran ? "yes" : "no", r.result.c_str(), r.total_motions, r.new_patterns,
+                r.depth_mm, r.max_force_lb);
+  std::string text = "job=" + std::string(job);
+  if (!campaign.empty()) text += " campaign=" + std::string(campaign);
+  jobs.publish("insertion", text + buf);
+}
+
+// The insert job: its event says done when the insertion succeeded, failed otherwise (a script
+// waiting for it with rac-console --wait-event insert then exits 1).
+std::string insertion_outcome(const InsertionReport& r) {
+  if (r.result != "ok") throw console::JobFailed(insertion_summary(r));
+  return insertion_summary(r);
 }
 
 // Commands that move the arm are refused in the safe state: the operator resets first, so a
@@ -119,12 +164,14 @@ std::string hold_reason(CellController& cell, const std::stop_token& stop) {
   return r.still_active.empty() ? "" : "safe state (" + safety.describe_active() + ") stays";
 }
 
-CampaignReport run_console_campaign(CellController& cell, const CampaignPlan& plan,
-                                    const std::stop_token& stop) {
+CampaignReport run_console_campaign(CellController& cell, console::JobRunner& jobs,
+                                    const CampaignPlan& plan, const std::stop_token& stop) {
   CampaignReport report;
   report.campaign = plan.name;
   std::string held;
-  for (std::size_t i = 0; i < plan.insertions.size(); ++i) {
+  const std::size_t total = plan.insertions.size();
+  int successes = 0;
+  for (std::size_t i = 0; i < total; ++i) {
     const int index = static_cast<int>(i + 1);
     if (held.empty()) held = hold_reason(cell, stop);
     InsertionReport r;
@@ -134,6 +181,12 @@ CampaignReport run_console_campaign(CellController& cell, const CampaignPlan& pl
       r = report_for(plan.insertions[i], index);
       r.comment = "not run: " + held;
     }
+    successes += r.result == "ok" ? 1 : 0;
+    publish_insertion(jobs, r, "campaign", plan.name, total, held.empty());
+    jobs.publish("progress", "job=campaign campaign=" + plan.name +
+                                 " done=" + std::to_string(i + 1) + " of=" + std::to_string(total) +
+                                 " ok=" + std::to_string(successes) +
+                                 " failed=" + std::to_string(static_cast<int>(i + 1) - successes));
     report.insertions.push_back(std::move(r));
   }
   cell.fill_figures(report);
@@ -145,10 +198,14 @@ CampaignReport run_console_campaign(CellController& cell, const CampaignPlan& pl
 
 // The campaign job: start from the campaign's knowledge base, run, write the report like
 // `rac campaign` does (report.json and one trace CSV per insertion).
-std::string campaign_job(CellController& cell, const ConsoleCampaign& c,
-                         const std::stop_token& stop) {
+std::string campaign_job(CellController& cell, console::JobRunner& jobs, ConsoleSession& s,
+                         const ConsoleCampaign& c, const std::stop_token& stop) {
   cell.load_knowledge_base(c.kb);
-  const CampaignReport report = run_console_campaign(cell, c.plan, stop);
+  {
+    std::lock_guard lock(s.mutex);
+    s.kb_file = c.kb;
+  }
+  const CampaignReport report = run_console_campaign(cell, jobs, c.plan, stop);
   std::filesystem::create_directories(c.dir);
   const auto json = c.dir / "report.json";
   write_file_atomically(json, to_json(report));
@@ -163,8 +220,15 @@ Reply start_campaign(CellController& cell, console::JobRunner& jobs, ConsoleSess
                      const CommandCall& call) {
   if (auto refusal = refuse_motion_in_safe_state(cell)) return *refusal;
   // Checked before the campaign is numbered, so a refused one leaves no gap in the folders.
+  const console::JobWait wait = s.wait_for(call.client);
   if (const std::string other = jobs.running_topic(); !other.empty()) {
-    return Reply::error(ErrorCode::kBusy, other + " is running");
+    if (wait == console::JobWait::kRefuse)
+      return Reply::error(ErrorCode::kBusy, other + " is running");
+    if (jobs.waiting_topics().size() >= console::JobRunner::kMaxWaiting) {
+      return Reply::error(ErrorCode::kBusy, other + " is running and " +
+                                                std::to_string(console::JobRunner::kMaxWaiting) +
+                                                " jobs wait (the queue's limit)");
+    }
   }
   std::optional<std::int64_t> count;
   if (call.args.size() > 1) count = console::parse_integer(call.args[1]);
@@ -175,7 +239,9 @@ Reply start_campaign(CellController& cell, console::JobRunner& jobs, ConsoleSess
     return Reply::error(ErrorCode::kBadArguments, e.what());
   }
   Reply reply = console::start_job(
-      jobs, "campaign", [&cell, c](std::stop_token stop) { return campaign_job(cell, c, stop); });
+      jobs, "campaign",
+      [&cell, &jobs, &s, c](std::stop_token stop) { return campaign_job(cell, jobs, s, c, stop); },
+      wait);
   if (!reply.ok) return reply;
   reply.text += " " + c.plan.name + ": " + std::to_string(c.plan.insertions.size()) +
                 " insertions from " + c.plan.kb + ", profile " + cell.profile().name;
@@ -211,27 +277,44 @@ void add_status(console::CommandRegistry& reg, CellController& cell, console::Jo
   });
 }
 
-void add_safety(console::CommandRegistry& reg, CellController& cell, console::JobRunner& jobs) {
-  reg.add_emergency("stop", "finish the present step, then hold", [&](const CommandCall&) {
-    cell.safety().trip(SafetyCause::kOperatorStop, rt::real_clock().now());
-    return ok("holding after the present step");
-  });
-  reg.add_emergency("estop", "safe state now: zero increments, NNC paused",
+void add_safety(console::CommandRegistry& reg, CellController& cell, console::JobRunner& jobs,
+                ConsoleSession& s) {
+  // Jobs queued behind the present one would only meet the safe state: they are dropped, and
+  // each one's client is told (EVENT <topic> cancelled ...).
+  reg.add_emergency("stop", "finish the present step, then hold (waiting jobs are cancelled)",
+                    [&](const CommandCall&) {
+                      cell.safety().trip(SafetyCause::kOperatorStop, rt::real_clock().now());
+                      (void)jobs.cancel_waiting("by the operator's stop");
+                      return ok("holding after the present step");
+                    });
+  reg.add_emergency("estop", "safe state now: zero increments, NNC paused, jobs stopped",
                     [&](const CommandCall&) {
                       cell.safety().trip(SafetyCause::kEmergencyStop, rt::real_clock().now());
+                      (void)jobs.cancel_waiting("by the operator's estop");
                       jobs.request_stop();
                       return ok("safe state");
                     });
-  reg.add_simple("reset", "leave the safe state (only for causes that are gone)",
-                 [&](const CommandCall&) {
-                   return console::start_job(jobs, "reset", [&](std::stop_token) {
-                     const auto r = cell.reset();
-                     std::string out = "cleared";
-                     for (auto c : r.cleared) out.append(" ").append(to_string(c));
-                     out.append("; still active");
-                     for (auto c : r.still_active) out.append(" ").append(to_string(c));
-                     return out;
-                   });
+  reg.add_simple("reset",
+                 "leave the safe state (only for causes that are gone; never the e-stop: "
+                 "'acknowledge estop')",
+                 [&](const CommandCall& call) {
+                   return console::start_job(
+                       jobs, "reset",
+                       [&](std::stop_token) {
+                         const auto r = cell.reset();
+                         std::string out = "cleared";
+                         for (auto c : r.cleared) out.append(" ").append(to_string(c));
+                         out.append("; still active");
+                         for (auto c : r.still_active) out.append(" ").append(to_string(c));
+                         if (cell.safety().active(SafetyCause::kEmergencyStop)) {
+                           out +=
+                               " (the e-stop needs 'acknowledge estop' from the client holding "
+                               "control)";
+                         }
+                         if (!r.still_active.empty()) throw console::JobFailed(out);
+                         return out;
+                       },
+                       s.wait_for(call.client));
                  });
   reg.add({"inject",
            {{"spec", console::non_empty()}},
@@ -251,31 +334,31 @@ void add_safety(console::CommandRegistry& reg, CellController& cell, console::Jo
 void add_learning(console::CommandRegistry& reg, CellController& cell, console::JobRunner& jobs,
                   ConsoleSession& s) {
   reg.add({"learn",
-           {{"state", console::one_of({"on", "off", "start", "stop"})}},
+           {console::choice("state", {"on", "off", "start", "stop"})},
            1,
            1,
            "learning state for the next insertion: on, off (PKB only), start (drop the EKB), stop",
            [&](const CommandCall& c) {
-             std::string state = c.args[0];
-             for (auto& ch : state) {
-               ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
-             }
-             std::lock_guard lock(s.mutex);
-             s.learning = state;
-             return ok("learning " + state + " from the next insertion");
+             // One parser (nnc's) and one field (the cell's): `get learning` and `status` read it.
+             cell.set_learning(*nnc::parse_learning_state(c.args[0]));
+             return ok("learning " + std::string(nnc::to_string(cell.learning())) +
+                       " from the next insertion");
            }});
   reg.add({"teach",
-           {{"motion", console::one_of({"X+", "X-", "Y+", "Y-", "Z+", "Z-", "Rx+", "Rx-", "Ry+",
-                                        "Ry-", "Rz+", "Rz-"})}},
+           {console::choice("motion", {"X+", "X-", "Y+", "Y-", "Z+", "Z-", "Rx+", "Rx-", "Ry+",
+                                       "Ry-", "Rz+", "Rz-"})},
            1,
            1,
            "record the present steady pattern with this motion (a primitive pair)",
            [&](const CommandCall& c) {
              const auto motion = *nnc::parse_motion(c.args[0]);
-             return console::start_job(jobs, "teach", [&cell, motion](std::stop_token) {
-               cell.teach(motion);
-               return "taught " + std::string(nnc::to_string(motion));
-             });
+             return console::start_job(
+                 jobs, "teach",
+                 [&cell, motion](std::stop_token) {
+                   cell.teach(motion);
+                   return "taught " + std::string(nnc::to_string(motion));
+                 },
+                 s.wait_for(c.client));
            }});
   reg.add({"kb load",
            {{"file", console::non_empty()}},
@@ -292,14 +375,18 @@ void add_learning(console::CommandRegistry& reg, CellController& cell, console::
              if (!std::filesystem::is_regular_file(file)) {
                return Reply::error(ErrorCode::kBadArguments, "kb load: no file " + c.args[0]);
              }
-             return console::start_job(jobs, "kb",
-                                       [&cell, file, name = c.args[0]](std::stop_token) {
-                                         cell.load_knowledge_base(file);
-                                         return "loaded " + name;
-                                       });
+             return console::start_job(
+                 jobs, "kb",
+                 [&cell, &s, file, name = c.args[0]](std::stop_token) {
+                   cell.load_knowledge_base(file);
+                   std::lock_guard lock(s.mutex);
+                   s.kb_file = file;
+                   return "loaded " + name;
+                 },
+                 s.wait_for(c.client));
            }});
   reg.add({"kb save",
-           {{"file", console::non_empty()}, {"--force", console::one_of({"--force"})}},
+           {{"file", console::non_empty()}, console::choice("--force", {"--force"})},
            1,
            2,
            "save the knowledge base into the KB directory (atomic; --force replaces a non-KB file)",
@@ -311,14 +398,24 @@ void add_learning(console::CommandRegistry& reg, CellController& cell, console::
              } catch (const KbPathError& e) {
                return Reply::error(ErrorCode::kNotAllowed, e.what());
              }
-             return console::start_job(jobs, "kb",
-                                       [&cell, file, name = c.args[0]](std::stop_token) {
-                                         cell.save_knowledge_base(file);
-                                         return "saved " + name;
-                                       });
+             return console::start_job(
+                 jobs, "kb",
+                 [&cell, file, name = c.args[0]](std::stop_token) {
+                   cell.save_knowledge_base(file);
+                   return "saved " + name;
+                 },
+                 s.wait_for(c.client));
            }});
-  reg.add_simple("kb show", "knowledge base size, PKB and learnt pairs",
-                 [&](const CommandCall&) { return ok(cell.status_line()); });
+  reg.add_simple(
+      "kb show", "the knowledge base: file, pairs (PKB, learnt), categories per motion, checksum",
+      [&](const CommandCall&) {
+        const std::string running = jobs.running_topic();
+        std::lock_guard lock(s.mutex);
+        auto lines = s.kb_view.lines;
+        lines.push_back("as of " + s.kb_view_taken +
+                        (running.empty() ? "" : "; " + running + " runs and may change it"));
+        return Reply::multiline(std::move(lines), s.kb_view.last);
+      });
 }
 
 void add_motion(console::CommandRegistry& reg, CellController& cell, console::JobRunner& jobs,
@@ -352,26 +449,32 @@ void add_motion(console::CommandRegistry& reg, CellController& cell, console::Jo
              s.parts = c.args[0];
              return ok("parts " + c.args[0]);
            }});
-  reg.add_simple("insert", "run one insertion from the placed offset", [&](const CommandCall&) {
-    if (auto refusal = refuse_motion_in_safe_state(cell)) return *refusal;
-    InsertionPlan plan;
-    int index = 0;
-    {
-      std::lock_guard lock(s.mutex);
-      plan.parts = s.parts;
-      plan.offset = s.offset;
-      plan.learning = s.learning;
-      index = s.insertions + 1;
-    }
-    Reply reply = console::start_job(jobs, "insert", [&cell, plan, index](std::stop_token) {
-      return insertion_summary(cell.insert(plan, index));
-    });
-    if (reply.ok) {
-      std::lock_guard lock(s.mutex);
-      s.insertions = index;  // counted only when it started
-    }
-    return reply;
-  });
+  reg.add_simple("insert", "run one insertion from the placed offset",
+                 [&](const CommandCall& call) {
+                   if (auto refusal = refuse_motion_in_safe_state(cell)) return *refusal;
+                   InsertionPlan plan;
+                   int index = 0;
+                   {
+                     std::lock_guard lock(s.mutex);
+                     plan.parts = s.parts;
+                     plan.offset = s.offset;
+                     plan.learning = std::string(nnc::to_string(cell.learning()));
+                     index = s.insertions + 1;
+                   }
+                   Reply reply = console::start_job(
+                       jobs, "insert",
+                       [&cell, &jobs, plan, index](std::stop_token) {
+                         const InsertionReport r = cell.insert(plan, index);
+                         publish_insertion(jobs, r, "insert", "", 1, true);
+                         return insertion_outcome(r);
+                       },
+                       s.wait_for(call.client));
+                   if (reply.ok) {
+                     std::lock_guard lock(s.mutex);
+                     s.insertions = index;  // counted only when it started
+                   }
+                   return reply;
+                 });
   reg.add({"campaign",
            {{"file", console::non_empty()}, {"insertions", console::integer_in(1, 100000)}},
            1,
@@ -384,35 +487,39 @@ void add_motion(console::CommandRegistry& reg, CellController& cell, console::Jo
            0,
            0,
            "tare the sensor in free space (next insertion re-biases too)",
-           [&](const CommandCall&) {
-             return console::start_job(jobs, "bias", [&cell](std::stop_token) {
-               return cell.bias_now() ? std::string("biased") : std::string("bias failed");
-             });
+           [&](const CommandCall& call) {
+             return console::start_job(
+                 jobs, "bias",
+                 [&cell](std::stop_token) {
+                   if (!cell.bias_now()) throw console::JobFailed("bias failed (sensor fault)");
+                   return std::string("biased");
+                 },
+                 s.wait_for(call.client));
            }});
 }
 
 void add_params(console::CommandRegistry& reg, CellController& cell, ConsoleSession& s) {
-  reg.add(
-      {"get",
-       {{"param", console::one_of({"learning", "parts", "offset", "max_steps", "end_depth_mm"})}},
-       1,
-       1,
-       "read a run-time parameter",
-       [&](const CommandCall& c) {
-         std::lock_guard lock(s.mutex);
-         const auto& p = c.args[0];
-         if (p == "learning") return ok("learning " + s.learning);
-         if (p == "parts") return ok("parts " + s.parts);
-         if (p == "offset") {
-           char buf[96];
-           std::snprintf(buf, sizeof buf, "offset %.3f %.3f %.3f", s.offset[0], s.offset[1],
-                         s.offset[2]);
-           return ok(buf);
-         }
-         return ok(p + " " + cell.get_param(p));
-       }});
+  reg.add({"get",
+           {console::choice("param", {"learning", "parts", "offset", "max_steps", "end_depth_mm"})},
+           1,
+           1,
+           "read a run-time parameter",
+           [&](const CommandCall& c) {
+             std::lock_guard lock(s.mutex);
+             const auto& p = c.args[0];
+             if (p == "learning")
+               return ok("learning " + std::string(nnc::to_string(cell.learning())));
+             if (p == "parts") return ok("parts " + s.parts);
+             if (p == "offset") {
+               char buf[96];
+               std::snprintf(buf, sizeof buf, "offset %.3f %.3f %.3f", s.offset[0], s.offset[1],
+                             s.offset[2]);
+               return ok(buf);
+             }
+             return ok(p + " " + cell.get_param(p));
+           }});
   reg.add({"set",
-           {{"param", console::one_of({"max_steps", "end_depth_mm"})},
+           {console::choice("param", {"max_steps", "end_depth_mm"}),
             {"value", console::number_in(0.5, 100000)}},
            2,
            2,
@@ -424,16 +531,60 @@ void add_params(console::CommandRegistry& reg, CellController& cell, ConsoleSess
            }});
 }
 
+// One job runs at a time; others queue behind it (at most JobRunner::kMaxWaiting), unless the
+// client asked to be told "busy" instead.
+void add_jobs(console::CommandRegistry& reg, console::JobRunner& jobs, ConsoleSession& s) {
+  reg.add_simple("jobs show", "the running job and the jobs waiting behind it, in order",
+                 [&](const CommandCall&) {
+                   const std::string running = jobs.running_topic();
+                   std::string out = "running=" + (running.empty() ? "none" : running);
+                   const auto waiting = jobs.waiting_topics();
+                   out += " waiting=" + std::to_string(waiting.size()) +
+                          " limit=" + std::to_string(console::JobRunner::kMaxWaiting);
+                   for (const auto& topic : waiting) out += " " + topic;
+                   return ok(out);
+                 });
+  reg.add({"jobs queue",
+           {console::choice("on|off", {"on", "off"})},
+           1,
+           1,
+           "this connection's jobs wait behind a running one (on, the default) or are refused "
+           "with ERR busy (off)",
+           [&](const CommandCall& c) {
+             std::lock_guard lock(s.mutex);
+             if (c.args[0] == "off") {
+               s.refuse_when_busy.insert(c.client);
+               return ok("jobs queue off: a job while another runs gets ERR busy");
+             }
+             s.refuse_when_busy.erase(c.client);
+             return ok("jobs queue on: a job while another runs waits its turn");
+           }});
+  reg.add_simple("jobs cancel", "drop the waiting jobs (the running one goes on; 'stop' ends it)",
+                 [&](const CommandCall&) {
+                   return ok("cancelled " +
+                             std::to_string(jobs.cancel_waiting("by 'jobs cancel'")) +
+                             " waiting job(s)");
+                 });
+}
+
 }  // namespace
 
 void register_console_commands(console::CommandRegistry& registry, CellController& cell,
                                console::JobRunner& jobs, ConsoleSession& session) {
-  add_status(registry, cell, jobs, session);
-  add_safety(registry, cell, jobs);
-  add_learning(registry, cell, jobs, session);
-  add_motion(registry, cell, jobs, session);
-  add_params(registry, cell, session);
-  add_record_commands(registry, cell, session);
+  // Every command goes through the control gate (console_control.hpp): a command added here
+  // changes the cell, and is refused to read-only clients, unless the gate lists it as
+  // read-only.
+  console::CommandRegistry all;
+  add_status(all, cell, jobs, session);
+  register_query_commands(all, cell, jobs, session.units);
+  add_safety(all, cell, jobs, session);
+  add_control_commands(all, cell, jobs, session);
+  add_learning(all, cell, jobs, session);
+  add_motion(all, cell, jobs, session);
+  add_params(all, cell, session);
+  add_jobs(all, jobs, session);
+  add_record_commands(all, cell, session);
+  for (const auto* spec : all.commands()) registry.add(gate_by_control(*spec, session));
 }
 
 }  // namespace rac::cell

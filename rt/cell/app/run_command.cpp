@@ -13,6 +13,7 @@
 #include "io/jr3/mapping.hpp"
 #include "nnc/kb_file.hpp"
 #include "rt/cell/app/console_commands.hpp"
+#include "rt/cell/app/console_control.hpp"
 #include "rt/cell/app/record_commands.hpp"
 #include "rt/cell/app/service_notifier.hpp"
 #include "rt/cell/campaign/simulated_cell.hpp"
@@ -103,6 +104,9 @@ void RunCommand::add_to(CLI::App& app) {
   sub_->add_option("--out", out_dir_,
                    "output directory (EKB, logs, console campaigns' reports; default: "
                    "telemetry.dir of rac.toml, then /daemon)");
+  sub_->add_option("--units", units_, "console display units: lb (lb, lb in) or si (N, N m)")
+      ->check(CLI::IsMember({"lb", "si"}))
+      ->capture_default_str();
   sub_->add_option("--desk", desk_,
                    "serve the cell desk (browser view) on [ADDR:]PORT (127.0.0.1 when only a "
                    "port; 0: any free port)");
@@ -171,12 +175,21 @@ int RunCommand::run() {
     session.config_dir = config_dir;
     session.out_dir = out_dir_;
     session.kb_dir = out_dir_;  // where the EKB is saved: the console's KB directory
-    console::JobRunner jobs([&server, &session](std::string_view topic, std::string_view text) {
-      session.record_job(topic, text);
-      if (server) server->publish_event(topic, text);
-    });
+    session.units = parse_units(units_);
+    session.kb_file = config_dir / config.nnc.kb;
+    refresh_kb_view(cell, session, "start-up");
+    console::JobRunner jobs(
+        [&server, &session, &cell](std::string_view topic, std::string_view text) {
+          if (session.record_job(topic, text))
+            refresh_kb_view(cell, session, "the end of job " + std::string(topic));
+          if (server) server->publish_event(topic, text);
+        });
     console::CommandRegistry registry;
     register_console_commands(registry, cell, jobs, session);
+    // A client that disconnects gives control up; the cell stays as it is (console_control.hpp).
+    server_config.on_disconnect = [&session, &jobs](console::ClientId id) {
+      console_client_left(session, jobs, id);
+    };
     server = std::make_unique<console::ConsoleServer>(server_config, std::move(registry));
     cell.set_event_sink(
         [&server](const std::string& line) { server->publish_event("fault", line); });

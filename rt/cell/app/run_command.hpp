@@ -28,6 +28,7 @@ class RunCommand {
   std::string desk_;        // --desk [ADDR:]PORT ("" = [desk] listen in rac.toml)
   std::string desk_token_;  // --desk-token ("" = [desk] token)
   std::string record_dir_;  // --record DIR ("" = no recording at start)
+  std::string units_ = "lb";  // --units: the console's display units (wrench)
 };
 
 }  // namespace rac::cell
