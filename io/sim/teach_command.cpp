@@ -16,9 +16,11 @@
 namespace rac::sim {
 namespace {
 
-// A relieving motion may need more than one increment to show (a peg on the rim drags on the
-// face by friction before it drops in): each candidate is tried up to this many times.
-constexpr int kTrialRepeats = 3;
+// A relieving motion may need more than one increment to show: a peg pressed on the rim is
+// held there by friction (0.3 x 7.5 lb) while the wrist above it leans (its compliance centre
+// is 150 mm up, cell.toml), and slips toward the hole only after ~1.2 mm of commanded travel:
+// each candidate is tried up to this many times.
+constexpr int kTrialRepeats = 5;
 
 struct TeachCase {
   std::string name;
@@ -51,16 +53,25 @@ std::vector<TeachCase> cases(const PartsConfig& parts, const TeachConfig& o, boo
   const Pose6 none{};
   const double bound = o.force_bound_lb;
   c.push_back({"free space", false, {30, 0, 8}, {30, 0, 8}, none, 2, 0.0, false});
-  c.push_back(
-      {"face: pressed down", false, {30, 25, 1}, {30, 25, 1}, {0, 0, -0.02}, 2, bound, true});
+  // From the insertion's start height, in whole Z- increments: the first increment that
+  // reaches the face presses the flat bottom into it (BRIEF: 0.4 mm into a surface gives
+  // ~5-10 lb), so Z+ is taught at what that increment gives, not at the bound itself.
+  c.push_back({"face: pressed down",
+               false,
+               {30, 25, 8},
+               {30, 25, 8},
+               increment(nnc::Motion::kZMinus),
+               2,
+               bound,
+               true});
   const struct {
     const char* name;
     Pose6 push;
     int k;
-  } walls[] = {{"wall on +X", {0.02, 0, 0}, 0},
-               {"wall on -X", {-0.02, 0, 0}, 0},
-               {"wall on +Y", {0, 0.02, 0}, 1},
-               {"wall on -Y", {0, -0.02, 0}, 1}};
+  } walls[] = {{"wall on +X", increment(nnc::Motion::kXPlus), 0},
+               {"wall on -X", increment(nnc::Motion::kXMinus), 0},
+               {"wall on +Y", increment(nnc::Motion::kYPlus), 1},
+               {"wall on -Y", increment(nnc::Motion::kYMinus), 1}};
   for (const auto& w : walls)
     c.push_back({w.name, false, {0, 0, 5}, {0, 0, -8}, w.push, w.k, bound, false});
   const struct {
@@ -79,7 +90,7 @@ std::vector<TeachCase> cases(const PartsConfig& parts, const TeachConfig& o, boo
                true,
                {0, 0, 5},
                {0, 0, -8},
-               {0, 0, 0, 0, 0, 0.01},
+               increment(nnc::Motion::kRzPlus),
                5,
                bound,
                false});
@@ -87,7 +98,7 @@ std::vector<TeachCase> cases(const PartsConfig& parts, const TeachConfig& o, boo
                true,
                {0, 0, 5},
                {0, 0, -8},
-               {0, 0, 0, 0, 0, -0.01},
+               increment(nnc::Motion::kRzMinus),
                5,
                bound,
                false});

@@ -4,17 +4,20 @@
 //
 // Procedure (the thesis's Section 8.2.2), for each taught case: start in free space, tare the
 // sensor there (the mean of a settled window, so gravity and drift leave the pattern), then
-// step the peg (0.02 mm / 0.01 deg a step, 0.1 mm for the rim and chamfer cases) until the case's dominant component reaches the
-// teach force bound (cell.toml [teach] force_bound_lb, lb or lb·in, below the 15 lb force limit);
+// press the peg in the arm's own increments (0.4 mm / 0.2 deg, what ALTER moves it by; 0.1 mm
+// for the rim and chamfer cases) and stop at the first increment whose dominant component
+// reaches the teach force bound (cell.toml [teach] force_bound_lb, lb or lb·in, below the 15 lb
+// force limit): so a stiff contact (the flat face) is taught at what one increment gives, a soft
+// one (the peg leaning on the wall) close to the bound;
 // let the transient settle (0.5 s of 8 kHz sensor physics, noise included) and record the mean over
-// the last 32 ms as the spatial pattern; then try every candidate motion (one to three increments
+// the last 32 ms as the spatial pattern; then try every candidate motion (one to five increments
 // of 0.4 mm / 0.2 deg: a peg on the rim drags by friction before it drops in) from a copy of that
 // state and pair the pattern with the motion after which the wrench magnitude F is smallest:
 // the motion that relieves it. So the sign of each motion comes from the physics and the
 // sensor convention, not from a table.
 //   free space (30 mm off the hole, 8 mm up)                 -> always Z-
 //   each linear DOF pressed against a face of the block, to the bound:
-//     Z: pressed down on the top face                        -> candidates: all 12 (Z+)
+//     Z: lowered onto the top face from the start height (8 mm) -> candidates: all 12 (Z+)
 //     X, Y: inside the hole (8 mm deep), pushed into the +X, -X, +Y, -Y wall (the block's
 //       vertical face within the peg's reach)
 //   Rx, Ry: tilted in free space by [teach] tilt_deg either way: the pattern is the change of

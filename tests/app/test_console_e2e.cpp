@@ -291,7 +291,7 @@ TEST_F(ConsoleEndToEnd, DrivesTheFirstInsertionsOfACampaignAndWritesItsReport) {
   ASSERT_EQ(run.exit_code, 0) << run.text() << daemon_->log();
   ASSERT_EQ(run.lines.size(), 2u) << run.text();
   const std::regex started(
-      "OK started campaign circular-chamfered: 2 insertions from kb/pkb_chamfered.csv, "
+      "OK started campaign circular-chamfered: 2 insertions from kb/pkb_taught_chamfered.csv, "
       "profile original; report (\\S+/campaign-001-circular-chamfered/report.json)");
   std::smatch m;
   ASSERT_TRUE(std::regex_match(run.lines[0], m, started)) << run.lines[0];

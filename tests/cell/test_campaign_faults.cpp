@@ -41,7 +41,7 @@ constexpr double kStartHeightMm = 8.0;  // VAL's belief after PLACE (config/cell
 // learning ON). `config_dir` defaults to the source tree's.
 void run_campaign(CampaignRun& run, const std::string& args,
                   const std::filesystem::path& config_dir = kSourceConfig) {
-  run.pkb_before = read_file(config_dir / "kb" / "pkb_chamfered.csv");
+  run.pkb_before = read_file(config_dir / "kb" / "pkb_taught_chamfered.csv");
   rac::test::faults::run_campaign(run, "circular-chamfered", args, config_dir);
 }
 
@@ -93,7 +93,7 @@ int safety_trips(const CampaignRun& run) { return run.count_events(" safety "); 
 // The PKB file is untouched; the EKB the controller saved (if it learnt anything) loads, and
 // holds the PKB's pairs first, then exactly the patterns the report says were accepted.
 void expect_knowledge_base_intact(const CampaignRun& run) {
-  const auto pkb_file = kSourceConfig / "kb" / "pkb_chamfered.csv";
+  const auto pkb_file = kSourceConfig / "kb" / "pkb_taught_chamfered.csv";
   EXPECT_EQ(read_file(pkb_file), run.pkb_before) << "the PKB file changed";
   const auto pkb = rac::nnc::load_knowledge_base(pkb_file);
   int accepted = 0;
