@@ -5,7 +5,7 @@
 //                 [--dsp-cpu N] [--dsp-priority P] [--val-cpu N] [--val-priority P]
 //   cellsim probe --parts NAME --pose x,y,z,rx,ry,rz [--via POSE]... [--config-dir D] [--friction
 //   MU]
-//                 [--linear-stiffness K] [--angular-stiffness K]
+//                 [--linear-stiffness K] [--angular-stiffness K] [--compliance-centre MM]
 //   cellsim teach --parts NAME --out FILE [--config-dir D] [--seed N] [--prime]
 // (io/sim/cell_process.hpp, probe_command.hpp and teach_command.hpp document each.)
 #include <CLI/CLI.hpp>
@@ -31,6 +31,7 @@ struct ProbeOptions {
   double friction = -1.0;
   double linear = 0.0;
   double angular = 0.0;
+  double compliance_centre = -1.0;  // <0: as configured
 };
 
 int run_probe(const ProbeOptions& o) {
@@ -41,6 +42,7 @@ int run_probe(const ProbeOptions& o) {
   if (o.friction >= 0.0) parts.friction = o.friction;
   if (o.linear > 0.0) support.linear_lb_per_mm = o.linear;
   if (o.angular > 0.0) support.angular_lbin_per_deg = o.angular;
+  if (o.compliance_centre >= 0.0) support.compliance_centre_mm = o.compliance_centre;
   ContactModel model(parts, support);
   if (o.via.empty()) {
     print_probe(model.probe_static(parse_pose(o.pose)), std::cout);
@@ -75,6 +77,10 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.1, 1000.0));
   probe_cmd->add_option("--angular-stiffness", probe.angular, "support stiffness [lb·in/deg]")
       ->check(CLI::Range(0.1, 10000.0));
+  probe_cmd
+      ->add_option("--compliance-centre", probe.compliance_centre,
+                   "height of the support's compliance centre above the tip [mm]")
+      ->check(CLI::Range(0.0, 500.0));
 
   rac::sim::RunOptions run;
   std::string run_config_dir, place = "0,0,0";

@@ -84,9 +84,11 @@ TEST(CellsimProbe, FreeSpaceIsAllZero) {
 
 TEST(CellsimProbe, AViaPathPressingTheTipIntoItsWallJams) {
   // Two-point contact at 1 deg (Whitney), then the tip pushed toward the wall its bottom edge
-  // touches: friction there grows and the next push down cannot slide the peg.
+  // touches: friction there grows and the next push down cannot slide the peg. The support's
+  // compliance centre at the tip, so the push moves the tip itself (with the calibrated cell's
+  // centre 150 mm up the peg, the same wrist move leans the peg instead: io/sim/README.md).
   const auto out =
-      run("probe --parts circular-chamferless --via 0,0,-9,0,1,0 --via "
+      run("probe --parts circular-chamferless --compliance-centre 0 --via 0,0,-9,0,1,0 --via "
           "-0.3,0,-9,0,1,0 --pose -0.3,0,-9.05,0,1,0" +
           kConfig);
   ASSERT_EQ(out.status, 0) << out.text;
