@@ -62,6 +62,22 @@ class CompareEndToEnd : public ::testing::Test {
   rac::test::TempDir dir_;
 };
 
+TEST_F(CompareEndToEnd, UnitsSiShowsTheForcesInNewtons) {
+  const auto a = write("a.json", kReportA);
+  const auto b = write("b.json", kReportB);
+  const RacRun si = run_rac("compare " + a + " " + b + " --units si");
+  ASSERT_EQ(si.exit_code, 0) << si.output;
+  EXPECT_NE(si.output.find("3 insertions, forces in N"), std::string::npos) << si.output;
+  // Insertion 2: A's 12 lb and B's 5 lb peaks, as 53.38 N and 22.24 N.
+  EXPECT_NE(
+      si.output.find("timeout         30    0    80  53.38 | ok               5    2    35  22.24"),
+      std::string::npos)
+      << si.output;
+  const RacRun lb = run_rac("compare " + a + " " + b);
+  EXPECT_NE(lb.output.find("3 insertions, forces in lb"), std::string::npos) << lb.output;
+  EXPECT_EQ(run_rac("compare " + a + " " + b + " --units kN").exit_code, 2);
+}
+
 TEST_F(CompareEndToEnd, PrintsBothProfilesPerInsertionAndPerGroupWithTheirRatios) {
   const auto a = write("a.json", kReportA);
   const auto b = write("b.json", kReportB);

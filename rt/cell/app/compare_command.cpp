@@ -4,6 +4,7 @@
 
 #include "rt/cell/campaign/campaign_plots.hpp"
 #include "rt/cell/campaign/campaign_report.hpp"
+#include "rt/cell/campaign/display_units.hpp"
 
 namespace rac::cell {
 
@@ -13,6 +14,9 @@ void CompareCommand::add_to(CLI::App& app) {
   sub_->add_option("a", a_, "report A (JSON written by rac campaign --report)")->required();
   sub_->add_option("b", b_, "report B, of the same campaign")->required();
   sub_->add_option("--plots", plots_, "write comparison.png (both profiles) into this directory");
+  sub_->add_option("--units", units_, "forces in the tables: lb or si (N)")
+      ->check(CLI::IsMember({"lb", "si"}))
+      ->capture_default_str();
 }
 
 int CompareCommand::run() {
@@ -26,7 +30,7 @@ int CompareCommand::run() {
     std::cerr << "rac compare: " << e.what() << "\n";
     return 2;
   }
-  print_comparison(std::cout, a, a_, b, b_, comparison);
+  print_comparison(std::cout, a, a_, b, b_, comparison, parse_units(units_));
   if (plots_.empty()) return 0;
   try {
     std::cout << "plot: " << write_comparison_plot(plots_, {a, b}).string() << "\n";

@@ -22,6 +22,7 @@ class CompareCommand {
   std::string a_;
   std::string b_;
   std::string plots_;
+  std::string units_ = "lb";  // --units: forces in the tables
 };
 
 }  // namespace rac::cell

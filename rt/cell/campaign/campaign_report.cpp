@@ -437,18 +437,18 @@ std::string ratio_text(std::optional<double> r) {
   return buf;
 }
 
-std::string result_cell(const InsertionReport& i) {
+std::string result_cell(const InsertionReport& i, DisplayUnits u) {
   char buf[96];
   std::snprintf(buf, sizeof buf, "%-12s %5d %4d %5d %6.2f", i.result.c_str(), i.alignment_motions,
-                i.exploration_motions, i.total_motions, i.max_force_lb);
+                i.exploration_motions, i.total_motions, force_in(u, i.max_force_lb));
   return buf;
 }
 
-std::string group_cell(const GroupSummary& g) {
+std::string group_cell(const GroupSummary& g, DisplayUnits u) {
   char buf[96];
   std::snprintf(buf, sizeof buf, "%3d/%-3d %6.1f %5.1f %6.1f %6.2f %6.2f", g.successes,
                 g.insertions, g.mean_alignment_motions, g.mean_exploration_motions,
-                g.mean_total_motions, g.mean_force_lb, g.max_force_lb);
+                g.mean_total_motions, force_in(u, g.mean_force_lb), force_in(u, g.max_force_lb));
   return buf;
 }
 
@@ -465,7 +465,7 @@ std::string ratios_cell(const GroupComparison& c) {
 }
 
 void print_insertion_rows(std::ostream& out, const CampaignReport& a, const CampaignReport& b,
-                          std::size_t n) {
+                          std::size_t n, DisplayUnits u) {
   char line[512];
   std::snprintf(line, sizeof line,
                 "%3s  %-22s %-8s | %-12s %5s %4s %5s %6s | %-12s %5s %4s %5s %6s\n", "#", "offset",
@@ -475,13 +475,13 @@ void print_insertion_rows(std::ostream& out, const CampaignReport& a, const Camp
   for (std::size_t k = 0; k < n; ++k) {
     const auto& ia = a.insertions[k];
     std::snprintf(line, sizeof line, "%3d  %-22s %-8s | %s | %s\n", ia.index,
-                  offset_text(ia.offset).c_str(), ia.learning.c_str(), result_cell(ia).c_str(),
-                  result_cell(b.insertions[k]).c_str());
+                  offset_text(ia.offset).c_str(), ia.learning.c_str(), result_cell(ia, u).c_str(),
+                  result_cell(b.insertions[k], u).c_str());
     out << line;
   }
 }
 
-void print_group_rows(std::ostream& out, const ReportComparison& c) {
+void print_group_rows(std::ostream& out, const ReportComparison& c, DisplayUnits u) {
   char line[512];
   std::snprintf(
       line, sizeof line,
@@ -491,7 +491,7 @@ void print_group_rows(std::ostream& out, const ReportComparison& c) {
   out << line;
   auto row = [&](const GroupComparison& g) {
     std::snprintf(line, sizeof line, "%-34s | %s | %s |      %s\n", g.a.name.c_str(),
-                  group_cell(g.a).c_str(), group_cell(g.b).c_str(), ratios_cell(g).c_str());
+                  group_cell(g.a, u).c_str(), group_cell(g.b, u).c_str(), ratios_cell(g).c_str());
     out << line;
   };
   for (const auto& g : c.groups) row(g);
@@ -558,15 +558,16 @@ ReportComparison compare_reports(const CampaignReport& a, const std::string& a_l
 
 void print_comparison(std::ostream& out, const CampaignReport& a, const std::string& a_label,
                       const CampaignReport& b, const std::string& b_label,
-                      const ReportComparison& c) {
-  out << "compare campaign " << c.campaign << ", " << c.insertions << " insertions\n"
+                      const ReportComparison& c, DisplayUnits units) {
+  out << "compare campaign " << c.campaign << ", " << c.insertions << " insertions, forces in "
+      << force_unit(units) << "\n"
       << "  A: profile " << a.profile << " (" << a_label << ", clock " << a.clock << ")\n"
       << "  B: profile " << b.profile << " (" << b_label << ", clock " << b.clock << ")\n";
   for (const auto& note : c.notes) out << "  note: " << note << "\n";
   out << "\n";
-  print_insertion_rows(out, a, b, c.insertions);
+  print_insertion_rows(out, a, b, c.insertions, units);
   out << "\n";
-  print_group_rows(out, c);
+  print_group_rows(out, c, units);
   out << "B/A: B's mean (or max) divided by A's; below 1 means B needed fewer motions or less force"
          " ('-': A's figure is 0). Failures count in the means with the motions they made.\n";
 }

@@ -162,7 +162,8 @@ struct ReportComparison {
 /// The per-insertion table, the per-group table and the B/A ratios.
 void print_comparison(std::ostream& out, const CampaignReport& a, const std::string& a_label,
                       const CampaignReport& b, const std::string& b_label,
-                      const ReportComparison& comparison);
+                      const ReportComparison& comparison,
+                      DisplayUnits units = DisplayUnits::kImperial);
 /// Writes `text` to `file` atomically (temp file, fsync, rename). @throw std::runtime_error
 void write_file_atomically(const std::filesystem::path& file, const std::string& text);
 /// One CSV per insertion with every step (time, motion, wrench before/after, F, decision,
