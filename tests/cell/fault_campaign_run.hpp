@@ -6,9 +6,12 @@
 #include <sys/wait.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -64,6 +67,21 @@ struct CampaignRun {
 };
 
 /// `rac campaign <campaign> --profile rac <args>` with its output in run.dir.
+// The simulated VAL's own counters: the STATUS line cellsim prints when it stops.
+inline std::map<std::string, long long> simulator_status(const CampaignRun& run) {
+  std::map<std::string, long long> kv;
+  std::istringstream log(read_file(run.dir / "cellsim.log"));
+  for (std::string line; std::getline(log, line);) {
+    if (line.rfind("STATUS ", 0) != 0) continue;
+    std::istringstream words(line);
+    for (std::string w; words >> w;) {
+      const auto eq = w.find('=');
+      if (eq != std::string::npos) kv[w.substr(0, eq)] = std::atoll(w.c_str() + eq + 1);
+    }
+  }
+  return kv;
+}
+
 inline void run_campaign(CampaignRun& run, const std::string& campaign, const std::string& args,
                          const std::filesystem::path& config_dir = kSourceConfig) {
   const std::string cmd = (rac::test::bin_dir() / "rac").string() + " campaign " + campaign +

@@ -62,21 +62,6 @@ std::map<std::string, long long> counters(const CampaignRun& run, const std::str
   return kv;
 }
 
-// The simulated VAL's own counters: the STATUS line cellsim prints when it stops.
-std::map<std::string, long long> simulator_status(const CampaignRun& run) {
-  std::map<std::string, long long> kv;
-  std::istringstream log(read_file(run.dir / "cellsim.log"));
-  for (std::string line; std::getline(log, line);) {
-    if (line.rfind("STATUS ", 0) != 0) continue;
-    std::istringstream words(line);
-    for (std::string w; words >> w;) {
-      const auto eq = w.find('=');
-      if (eq != std::string::npos) kv[w.substr(0, eq)] = std::atoll(w.c_str() + eq + 1);
-    }
-  }
-  return kv;
-}
-
 std::map<std::string, long long> link_counters(const CampaignRun& run) {
   return counters(run, "link counters:");
 }

@@ -37,33 +37,20 @@ TEST(FaultsOnce, AnOversizedFrameIsCountedInTheLinkCounters) {
   EXPECT_TRUE(proper(run.result(0))) << run.insertion(0).dump();  // the link survived it
 }
 
-// One of the simulated VAL's own counters (the last STATUS line in cellsim.log).
-long long simulator_counter(const CampaignRun& run, const std::string& key) {
-  std::istringstream log(read_file(run.dir / "cellsim.log"));
-  const std::string field = " " + key + "=";
-  long long value = 0;
-  for (std::string line; std::getline(log, line);) {
-    const auto at = line.find(field);
-    if (line.rfind("STATUS ", 0) == 0 && at != std::string::npos) {
-      value = std::atoll(line.c_str() + at + field.size());
-    }
-  }
-  return value;
-}
-
 // Why a real-clock run tells nothing about the host, or "" when it does: the simulated VAL
 // started cycles late (its CPU was taken), or it saw more late replies than the host itself
 // measured past its budget (the machine held a reply in the pty's transport, see
 // io/val/serial_line.hpp: the host answered in time).
 std::string machine_decided(const CampaignRun& run) {
-  const long long starts = simulator_counter(run, "late_starts");
-  const long long val_late = simulator_counter(run, "late");
+  auto val = simulator_status(run);
+  const long long starts = val["late_starts"];
+  const long long val_late = val["late"];
   const long long host_late = run.report.at("alter").at("late").get<long long>();
   if (starts == 0 && val_late <= host_late) return "";
   return "VAL started " + std::to_string(starts) + " cycles late and saw " +
          std::to_string(val_late) + " late replies where the host measured " +
          std::to_string(host_late) + " past its budget (transport delay up to " +
-         std::to_string(simulator_counter(run, "late_delay_max_us")) + " us)";
+         std::to_string(val["late_delay_max_us"]) + " us)";
 }
 
 // alter-stall acts in real time. A run the machine decided (above) tells nothing about the
