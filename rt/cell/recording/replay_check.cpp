@@ -185,6 +185,11 @@ ReplayComparison replay_recording(const std::filesystem::path& file,
   Child child(jr3sim, {"--shm", shm, "--sim-clock", clock.name(), "--replay", file.string(),
                        "--samples", std::to_string(samples + 8)});  // + 8: the last row's ticks
   const jr3::MappedArea mapped = open_when_ready(shm, clock);
+  // Registered is not yet waiting: jr3sim reads now() for its first deadline after it joins.
+  // An advance before that read would start it a tick late, one DSP sample behind every row
+  // (seen under stress-ng). Quiescent means it sleeps until the first tick.
+  if (!clock.wait_until_quiescent(10 * rt::kNanosPerSecond))
+    throw RecordingError("replay: jr3sim joined the clock but never waited on it");
   Sampler sampler(mapped.area, info.setup.sampler);
   std::optional<std::uint16_t> count1_offset;
   for (std::size_t i = 0; i < rows.size(); ++i) {
