@@ -88,6 +88,18 @@ TEST(LearningProfileFile, OriginalSetsItsOwnStopCriteriaRacKeepsRacTomls) {
             config.insertion.free_space_lb);
 }
 
+// The product settles adaptively (issue #12: ~11 s a real-clock insertion instead of ~29 s);
+// the original keeps the thesis's fixed wait, which its taught knowledge base was read with.
+TEST(LearningProfileFile, OriginalKeepsTheFixedSettleRacSettlesAdaptively) {
+  const auto dir = rac::test::source_dir() / "config";
+  const auto config = rac::cell::load_rac_config(dir / "rac.toml");
+  const auto original = rac::cell::load_profile(rac::cell::profile_path(dir, "original"));
+  const auto rac = rac::cell::load_profile(rac::cell::profile_path(dir, "rac"));
+  EXPECT_TRUE(config.sensor.adaptive_settle);
+  EXPECT_FALSE(rac::cell::with_profile(config.sensor, original).adaptive_settle);
+  EXPECT_TRUE(rac::cell::with_profile(config.sensor, rac).adaptive_settle);
+}
+
 TEST(LearningProfileFile, BadProfilesAreRejected) {
   rac::test::TempDir d;
   const std::pair<const char*, const char*> cases[] = {
@@ -95,6 +107,7 @@ TEST(LearningProfileFile, BadProfilesAreRejected) {
       {"retrain = \"sometimes\"\n", "retrain: must be"},
       {"[guards]\nhope = true\n", "guards.hope: unknown key"},
       {"[network]\nepochs = 0\n", "network.epochs: must be 1..100"},
+      {"[insertion]\nadaptive_settle = \"yes\"\n", "insertion.adaptive_settle"},
   };
   for (const auto& [text, why] : cases) {
     std::ofstream(d / "p.toml") << text;

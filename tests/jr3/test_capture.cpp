@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
+#include <numbers>
 #include <vector>
 
 #include "io/jr3/dsp_emulator.hpp"
@@ -20,9 +22,22 @@ class CaptureOnLockStep : public ::testing::Test {
       : dsp_(DataArea(words_.data())),
         sampler_(DataArea(words_.data()), SamplerConfig{}),
         lock_([this](rac::rt::Nanos now) {
-          dsp_.step(raw_);
+          dsp_.step(raw_ + ringing(now));
           (void)sampler_.step(now);
         }) {}
+  // The arm's lowest mode after a move, as the simulated cell rings (io/sim/sensor_physics):
+  // 10 Hz, damping 0.22, on every force channel, from ring_start_ with ring_lb_ at its peak.
+  Wrench ringing(rac::rt::Nanos now) const {
+    if (ring_lb_ == 0 || now < ring_start_) return Wrench::Zero();
+    const double t = static_cast<double>(now - ring_start_) * 1e-9;
+    const double w = 2 * std::numbers::pi * 10.0;
+    const double zeta = 0.22;
+    const double r =
+        ring_lb_ * std::exp(-zeta * w * t) * std::cos(w * std::sqrt(1 - zeta * zeta) * t);
+    Wrench out = Wrench::Zero();
+    out.head<3>().setConstant(r);
+    return out;
+  }
   void SetUp() override {
     registration_.emplace(lock_.clock().register_thread());
     ASSERT_TRUE(lock_.start(1));
@@ -35,6 +50,8 @@ class CaptureOnLockStep : public ::testing::Test {
   DspEmulator dsp_;
   Sampler sampler_;
   Wrench raw_ = Wrench::Zero();  // written by the test thread only while the master waits
+  double ring_lb_ = 0;           // likewise
+  rac::rt::Nanos ring_start_ = 0;
   rac::test::LockStep lock_;
   std::optional<rac::rt::SimClock::Registration> registration_;
 };
@@ -54,7 +71,7 @@ TEST_F(CaptureOnLockStep, FixedModeWaitsTheSettleTimeThenAveragesTheWindow) {
   EXPECT_LE(p.waited, 550 * kNanosPerMilli + 2 * config.poll);  // no longer than needed
 }
 
-TEST_F(CaptureOnLockStep, AdaptiveModeEndsAsSoonAsTheWindowIsSteady) {
+TEST_F(CaptureOnLockStep, AdaptiveModeEndsAsSoonAsTheReadingIsSteady) {
   raw_ << 2, -1, 6, 0.5, 0, -0.5;
   ASSERT_TRUE(lock_.wait_ticks(4000));  // settled already
   CaptureConfig config;
@@ -63,8 +80,29 @@ TEST_F(CaptureOnLockStep, AdaptiveModeEndsAsSoonAsTheWindowIsSteady) {
   const SpatialPattern p = capture.capture();
   EXPECT_EQ(p.end, SpatialPattern::End::kAdaptive);
   EXPECT_TRUE(p.steady);
-  EXPECT_LT(p.waited, 100 * kNanosPerMilli);
+  EXPECT_GE(p.waited, 100 * kNanosPerMilli);                    // one 800-sample span
+  EXPECT_LE(p.waited, 100 * kNanosPerMilli + 2 * config.poll);  // and no longer
   EXPECT_LT((p.mean - raw_).cwiseAbs().maxCoeff(), 0.01);
+}
+
+// A look as short as the window can sit on a crest of the ringing, where the spread is small
+// and the mean still a ring's amplitude away; the span covers a whole period of the mode.
+TEST_F(CaptureOnLockStep, AdaptiveModeWaitsOutTheRingingBeforeItReads) {
+  raw_ << 2, -1, 6, 0.5, 0, -0.5;
+  ASSERT_TRUE(lock_.wait_ticks(4000));
+  CaptureConfig config;
+  config.adaptive = true;
+  SteadyStateCapture capture(sampler_, lock_.clock(), config);
+  for (const rac::rt::Nanos phase_ms : {0, 13, 27, 41}) {  // the move ends anywhere in a ring
+    ring_start_ = lock_.clock().now() - phase_ms * kNanosPerMilli;
+    ring_lb_ = 2.0;  // a contact's step overshoot
+    const SpatialPattern p = capture.capture();
+    ring_lb_ = 0;
+    EXPECT_EQ(p.end, SpatialPattern::End::kAdaptive) << phase_ms;
+    EXPECT_LT((p.mean - raw_).cwiseAbs().maxCoeff(), config.steady_spread)
+        << "phase " << phase_ms << " ms: read after " << rac::rt::to_millis(p.waited) << " ms";
+    EXPECT_LT(p.waited, 500 * kNanosPerMilli) << phase_ms;  // still shorter than the fixed wait
+  }
 }
 
 TEST_F(CaptureOnLockStep, NoisyReadingIsReportedNotSteadyWithItsSpread) {
@@ -98,6 +136,9 @@ TEST(CaptureConfig, SettleBelowTheBudgetNeedsAdaptiveMode) {
   c.adaptive = true;
   EXPECT_NO_THROW(c.validate());
   c.window = 1;
+  EXPECT_THROW(c.validate(), SamplerConfigError);
+  c.window = 400;
+  c.steady_span = 399;  // the span must hold the window
   EXPECT_THROW(c.validate(), SamplerConfigError);
 }
 

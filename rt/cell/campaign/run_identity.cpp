@@ -33,6 +33,7 @@ std::string config_to_json(const RacConfig& c) {
                  {"window_s", s.window_s},
                  {"adaptive_settle", s.adaptive_settle},
                  {"steady_spread_lb", s.steady_spread_lb},
+                 {"steady_span_s", s.steady_span_s},
                  {"bias_drift_warn_lb", s.bias_drift_warn_lb}};
   j["alter"] = {{"device", a.device},
                 {"baud", a.baud},

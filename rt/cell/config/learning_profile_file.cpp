@@ -81,6 +81,11 @@ CellProfile load_profile(const std::filesystem::path& file) {
   TomlReader ins = r.table("insertion");
   ins.integer("oscillation_steps", p.insertion.oscillation_steps, 4, 10000);
   ins.number("free_space_lb", p.insertion.free_space_lb, 0.0, 5);
+  if (ins.has("adaptive_settle")) {
+    bool adaptive = false;
+    ins.boolean("adaptive_settle", adaptive);
+    p.insertion.adaptive_settle = adaptive;
+  }
   ins.reject_unknown_keys();
   r.reject_unknown_keys();
   try {
@@ -97,6 +102,12 @@ InsertionConfig with_profile(InsertionConfig insertion, const CellProfile& profi
   if (profile.insertion.free_space_lb >= 0)
     insertion.free_space_lb = profile.insertion.free_space_lb;
   return insertion;
+}
+
+SensorConfig with_profile(SensorConfig sensor, const CellProfile& profile) {
+  if (profile.insertion.adaptive_settle)
+    sensor.adaptive_settle = *profile.insertion.adaptive_settle;
+  return sensor;
 }
 
 std::filesystem::path profile_path(const std::filesystem::path& config_dir,

@@ -15,6 +15,7 @@
 //   [exploration] enabled pitch_mm step_mm max_radius_mm contact_force_lb
 //   [insertion]  oscillation_steps free_space_lb   (optional: override rac.toml's [insertion])
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include "nnc/learning_profile.hpp"
@@ -66,6 +67,10 @@ struct ExplorationConfig {
 struct ProfileInsertion {
   int oscillation_steps = 0;  // 0: rac.toml's
   double free_space_lb = -1;  // < 0: rac.toml's
+  /// Absent: rac.toml's [sensor] adaptive_settle. `original` keeps the thesis's fixed wait:
+  /// its taught knowledge base was read after a fixed settle, and its high-vigilance network
+  /// is sensitive to the ~0.05 lb an adaptive read may differ by (15/16 -> 12/16, issue #12).
+  std::optional<bool> adaptive_settle;
 };
 
 struct CellProfile {
@@ -78,8 +83,11 @@ struct CellProfile {
 };
 
 struct InsertionConfig;
+struct SensorConfig;
 /// rac.toml's insertion settings with the profile's own [insertion] values applied.
 InsertionConfig with_profile(InsertionConfig insertion, const CellProfile& profile);
+/// rac.toml's sensor settings with the profile's settle mode applied.
+SensorConfig with_profile(SensorConfig sensor, const CellProfile& profile);
 
 /// Reads config/profiles/<name>.toml (or a path). @throw ConfigError with key and reason.
 CellProfile load_profile(const std::filesystem::path& file);

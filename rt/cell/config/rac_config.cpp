@@ -33,10 +33,14 @@ void read_sensor(TomlReader r, SensorConfig& c) {
   r.number("window_s", c.window_s, 0.001, 1);
   r.boolean("adaptive_settle", c.adaptive_settle);
   r.number("steady_spread_lb", c.steady_spread_lb, 0.0, 5);
+  r.number("steady_span_s", c.steady_span_s, 0.001, 2);
   r.number("bias_drift_warn_lb", c.bias_drift_warn_lb, 0.0, 10);
   r.reject_unknown_keys();
   // BRIEF: 300 ms transient + 28 ALTER + 32 filter + 2 sensor. Only the adaptive mode,
   // which proves the reading steady, may wait less.
+  if (c.steady_span_s < c.window_s) {
+    r.fail("steady_span_s", "must be at least window_s (the span holds the window)");
+  }
   if (!c.adaptive_settle && c.settle_s < 0.362) {
     r.fail("settle_s",
            "must be at least 0.362 s (the settling budget) unless adaptive_settle = true");

@@ -33,6 +33,7 @@ struct SensorConfig {
   double window_s = 0.032;
   bool adaptive_settle = false;
   double steady_spread_lb = 0.05;
+  double steady_span_s = 0.1;  // adaptive settle looks this long (a period of the 10 Hz mode)
   double bias_drift_warn_lb = 0.25;
 };
 

@@ -1,12 +1,11 @@
 #include "rt/cell/controller/cell_controller.hpp"
 
-#include <cstdlib>
-
 #include <spdlog/sinks/basic_file_sink.h>
 #include <spdlog/spdlog.h>
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
 #include "nnc/kb_file.hpp"
 #include "rt/cell/controller/supervisor_contact_probe.hpp"
@@ -42,6 +41,8 @@ CaptureConfig capture_config(const SensorConfig& s, double rate_hz) {
   c.settle = rt::from_seconds(s.settle_s);
   c.window = static_cast<std::size_t>(std::max(2.0, std::round(s.window_s * rate_hz)));
   c.adaptive = s.adaptive_settle;
+  c.steady_span =
+      std::max(c.window, static_cast<std::size_t>(std::round(s.steady_span_s * rate_hz)));
   c.steady_spread = s.steady_spread_lb;
   c.window_time = static_cast<rt::Nanos>(static_cast<double>(c.window) * 1e9 / rate_hz);
   c.validate();
@@ -68,15 +69,24 @@ std::string event_text(const LinkEvent& e) {
 std::string val_fault(const InjectSpec& spec, std::uint64_t cycles_ahead) {
   const std::string at = "@+" + std::to_string(cycles_ahead);
   switch (spec.kind) {
-    case FaultKind::kAlterSqueeze: return "squeeze" + at + ":" + std::to_string(*spec.millis);
-    case FaultKind::kFrameCorrupt: return "badcheck" + at;
-    case FaultKind::kGarbage: return "garbage" + at + ":64";
-    case FaultKind::kDropRequest: return "drop" + at;
-    case FaultKind::kLineBreak: return "break" + at;
-    case FaultKind::kValSilent: return "silent" + at;
-    case FaultKind::kValEStop: return "estop" + at;
-    case FaultKind::kOversizeFrame: return "oversize" + at + ":10240";
-    default: return "";
+    case FaultKind::kAlterSqueeze:
+      return "squeeze" + at + ":" + std::to_string(*spec.millis);
+    case FaultKind::kFrameCorrupt:
+      return "badcheck" + at;
+    case FaultKind::kGarbage:
+      return "garbage" + at + ":64";
+    case FaultKind::kDropRequest:
+      return "drop" + at;
+    case FaultKind::kLineBreak:
+      return "break" + at;
+    case FaultKind::kValSilent:
+      return "silent" + at;
+    case FaultKind::kValEStop:
+      return "estop" + at;
+    case FaultKind::kOversizeFrame:
+      return "oversize" + at + ":10240";
+    default:
+      return "";
   }
 }
 
@@ -145,7 +155,8 @@ CellController::CellController(const RacConfig& config, CellProfile profile,
       clock_(*links_.clock),
       sampler_(links_.jr3, sampler_config(config.sensor, sampler_rate(config.sensor, clock_))),
       capture_(sampler_, clock_,
-               capture_config(config.sensor, sampler_rate(config.sensor, clock_))),
+               capture_config(with_profile(config.sensor, profile_),
+                              sampler_rate(config.sensor, clock_))),
       pending_insertion_(with_profile(config.insertion, profile_)) {
   std::filesystem::create_directories(out_dir_);
   // A save killed half-way (SIGKILL, power) leaves its hidden temporary; the EKB itself is
@@ -287,8 +298,10 @@ void CellController::drain_loop() {
 }
 
 RecordingSetup CellController::recording_setup() const {
-  RecordingSetup s{sampler_.config(), sampler_rate(config_.sensor, clock_),
-                   clock_.kind() == rt::ClockKind::kSim ? "sim" : "real", {}};
+  RecordingSetup s{sampler_.config(),
+                   sampler_rate(config_.sensor, clock_),
+                   clock_.kind() == rt::ClockKind::kSim ? "sim" : "real",
+                   {}};
   for (int i = 0; i < 6; ++i) {  // the DSP's raw ADC scale (whole lb / lb·in on the card)
     s.default_full_scale[static_cast<std::size_t>(i)] =
         links_.jr3.load(jr3::offset::kDefaultFullScale + static_cast<std::uint32_t>(i));
@@ -556,7 +569,8 @@ InsertionReport CellController::insert(const InsertionPlan& plan, int index) {
     insertion = pending_insertion_;
   }
   // The traces' contact column: asked of cellsim on the lock-step clock, where it costs no time.
-  SupervisorContactProbe truth([this](const std::string& c) { return supervisor_outside_lockstep(c); });
+  SupervisorContactProbe truth(
+      [this](const std::string& c) { return supervisor_outside_lockstep(c); });
   const bool lockstep_sim = links_.simulated && dynamic_cast<rt::SimClock*>(&clock_) != nullptr;
   ProcedureContext ctx{insertion,
                        config_.sensor,

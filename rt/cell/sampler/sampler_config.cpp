@@ -32,6 +32,7 @@ void CaptureConfig::validate() const {
               std::to_string(rt::to_millis(settle)) + " ms");
   require(settle >= 0, "settle", "must be >= 0");
   require(window >= 2, "window", "must hold at least 2 samples");
+  require(steady_span >= window, "steady_span", "must hold at least the window's samples");
   require(std::isfinite(steady_spread) && steady_spread > 0, "steady_spread", "must be > 0");
   require(max_wait > settle, "max_wait", "must be longer than settle");
   require(poll > 0, "poll", "must be > 0");

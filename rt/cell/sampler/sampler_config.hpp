@@ -40,15 +40,21 @@ struct SamplerConfig {
 };
 
 struct CaptureConfig {
-  rt::Nanos settle = 500 * rt::kNanosPerMilli;   // wait after the move before the window
-  std::size_t window = 400;                      // samples in the mean (50 ms at 8 kHz)
-  bool adaptive = false;                         // end the wait once the window is steady
-  double steady_spread = 0.05;                   // max standard deviation [lb or lb·in]
+  rt::Nanos settle = 500 * rt::kNanosPerMilli;  // wait after the move before the window
+  std::size_t window = 400;                     // samples in the mean (50 ms at 8 kHz)
+  bool adaptive = false;                        // end the wait once the reading is steady
+  double steady_spread = 0.05;                  // max standard deviation [lb or lb·in]
+  /// Adaptive mode: the samples the steadiness test looks at (800 = 100 ms at 8 kHz). It
+  /// must span a full period of the arm's lowest mode (the simulated cell's 10 Hz): a
+  /// shorter look can sit on a crest of the ringing, see a small spread and end the wait
+  /// with the reading still a ring's amplitude away from its static value.
+  std::size_t steady_span = 800;
   rt::Nanos max_wait = 3 * rt::kNanosPerSecond;  // give up (result not steady)
   rt::Nanos poll = rt::kNanosPerMilli;           // how often the waiting thread looks
   rt::Nanos window_time = 0;  // the window's length in time (samples / rate) [ns], for aligning
 
-  /// settle >= kMinimumSettle unless adaptive; window >= 2; spreads and times positive.
+  /// settle >= kMinimumSettle unless adaptive; window >= 2, steady_span >= window; spreads and
+  /// times positive.
   /// @throw SamplerConfigError
   void validate() const;
 };

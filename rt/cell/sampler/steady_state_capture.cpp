@@ -12,7 +12,11 @@ const CaptureConfig& validated(const CaptureConfig& c) {
 
 SteadyStateCapture::SteadyStateCapture(Sampler& sampler, rt::Clock& clock,
                                        const CaptureConfig& config)
-    : sampler_(sampler), clock_(clock), config_(validated(config)), window_(config.window) {}
+    : sampler_(sampler),
+      clock_(clock),
+      config_(validated(config)),
+      window_(config.window),
+      span_(config.adaptive ? config.steady_span : 0) {}
 
 void SteadyStateCapture::drain_old() noexcept {
   while (sampler_.capture_feed().try_pop()) {
@@ -23,6 +27,21 @@ void SteadyStateCapture::add(const WrenchSample& s) noexcept {
   window_[head_] = s;
   head_ = (head_ + 1) % window_.size();
   if (filled_ < window_.size()) ++filled_;
+  if (span_.empty()) return;
+  span_[span_head_] = s.wrench();
+  span_head_ = (span_head_ + 1) % span_.size();
+  if (span_filled_ < span_.size()) ++span_filled_;
+}
+
+bool SteadyStateCapture::span_steady() const noexcept {
+  if (span_.empty() || span_filled_ < span_.size()) return false;
+  jr3::Wrench sum = jr3::Wrench::Zero();
+  for (const auto& w : span_) sum += w;
+  const double n = static_cast<double>(span_.size());
+  const jr3::Wrench mean = sum / n;
+  jr3::Wrench var = jr3::Wrench::Zero();
+  for (const auto& w : span_) var += (w - mean).cwiseAbs2();
+  return (var / n).cwiseSqrt().maxCoeff() < config_.steady_spread;
 }
 
 void SteadyStateCapture::summarise(SpatialPattern& out) const noexcept {
@@ -64,6 +83,8 @@ SpatialPattern SteadyStateCapture::capture(const RequestGrid& grid) noexcept {
   drain_old();
   head_ = 0;
   filled_ = 0;
+  span_head_ = 0;
+  span_filled_ = 0;
   const rt::Nanos start = clock_.now();
   out.shaved = shave_for(grid, start + config_.settle);
   const rt::Nanos settled = start + config_.settle - out.shaved;
@@ -79,7 +100,7 @@ SpatialPattern SteadyStateCapture::capture(const RequestGrid& grid) noexcept {
     const rt::Nanos now = clock_.now();
     if (filled_ == window_.size()) {
       summarise(out);
-      if (config_.adaptive && out.steady) {
+      if (config_.adaptive && out.steady && span_steady()) {
         out.end = SpatialPattern::End::kAdaptive;
         break;
       }

@@ -9,9 +9,12 @@
 // rac::rt::Clock (real or simulated) in `poll` steps:
 //  - fixed mode: samples taken at or after start + settle fill the window; when it holds
 //    `window` samples the result is their mean and standard deviation (kSettled);
-//  - adaptive mode: every sample since the start goes through a sliding window; as soon as
-//    the window is full and its largest standard deviation is under steady_spread the wait
-//    ends early (kAdaptive); otherwise it ends like fixed mode at settle + window;
+//  - adaptive mode: every sample since the start goes through the sliding window and through a
+//    longer sliding span (steady_span, a full period of the arm's lowest mode); as soon as
+//    both are full, trusted, and their largest standard deviations are under steady_spread
+//    the wait ends early (kAdaptive) with the window's mean; otherwise it ends like fixed
+//    mode at settle + window. The window alone is too short a look: on a crest of the
+//    ringing its spread is small while its mean is still off by the ring's amplitude;
 //  - after max_wait without a full window: kTimeout, steady = false.
 // `steady` says whether the spread is under steady_spread and no untrusted flag was seen.
 //
@@ -66,6 +69,7 @@ class SteadyStateCapture {
   void drain_old() noexcept;
   void add(const WrenchSample& s) noexcept;
   void summarise(SpatialPattern& out) const noexcept;
+  [[nodiscard]] bool span_steady() const noexcept;
   [[nodiscard]] rt::Nanos shave_for(const RequestGrid& grid, rt::Nanos settled) const noexcept;
 
   Sampler& sampler_;
@@ -74,6 +78,9 @@ class SteadyStateCapture {
   std::vector<WrenchSample> window_;  // ring of config_.window samples, preallocated
   std::size_t head_ = 0;
   std::size_t filled_ = 0;
+  std::vector<jr3::Wrench> span_;  // ring of config_.steady_span readings (adaptive), preallocated
+  std::size_t span_head_ = 0;
+  std::size_t span_filled_ = 0;
 };
 
 }  // namespace rac::cell
