@@ -57,11 +57,16 @@ Mat3 cross_matrix(const Vec3& v) {
 struct Penetration {
   double depth = std::numeric_limits<double>::infinity();
   Vec3 normal = Vec3::UnitZ();
+  // In a crease, the second constrained direction (unit, normal to `normal`): motion along it
+  // presses into one face as it leaves the other, so it is held like the normal, not by
+  // friction. Zero on a single face.
+  Vec3 normal2 = Vec3::Zero();
   Feature feature = Feature::kFace;
-  void offer(double d, const Vec3& n, Feature f) {
+  void offer(double d, const Vec3& n, Feature f, const Vec3& n2 = Vec3::Zero()) {
     if (d < depth) {
       depth = d;
       normal = n;
+      normal2 = n2;
       feature = f;
     }
   }
@@ -74,6 +79,29 @@ constexpr double kSideMarginMm = 0.1;
 bool is_side_contact(const ContactSample& s, double chamfer_mm) {
   if (s.feature == Feature::kWall) return s.point.z() < -chamfer_mm - kSideMarginMm;
   return s.feature == Feature::kRimOnSide && s.height_on_peg > kSideMarginMm;
+}
+
+// A point past both faces of a crease (two planes meeting at a mitred corner of a square
+// hole: its two chamfer faces, or its two walls) must leave both, so its penetration is its
+// distance to the crease line, not to the nearer face: with d_i its depth below face i (unit
+// normal n_i), the way out is v = a n1 + b n2 with v.n1 = d1, v.n2 = d2. When b <= 0 the
+// nearest way out is through face 1 alone. The nearer face alone would flip the normal from
+// one face to the other as the point crosses the corner's diagonal, and the solver then
+// cycles between the two mirror states (a square peg's corner on the diagonal, issue #13).
+void offer_crease(double d1, const Vec3& n1, double d2, const Vec3& n2, Feature feature,
+                  Penetration& out) {
+  const double c = n1.dot(n2);
+  const double a = (d1 - c * d2) / (1.0 - c * c);
+  const double b = (d2 - c * d1) / (1.0 - c * c);
+  if (b <= 0.0 || a <= 0.0) {
+    out.offer(d1, n1, feature);
+    return;
+  }
+  const Vec3 v = a * n1 + b * n2;
+  const double depth = v.norm();
+  const Vec3 normal = v / depth;
+  const Vec3 across = n1 - n1.dot(normal) * normal;  // in the faces' span, normal to v
+  out.offer(depth, normal, feature, across.normalized());
 }
 
 Pose6 lerp(const Pose6& a, const Pose6& b, double t) {
@@ -164,15 +192,32 @@ static bool block_penetration(const Vec3& pt, const Section& hole, const PartsCo
   if (z >= -depth && f < (z > -c ? c + z : 0.0)) return false;  // in the cavity
 
   const Vec3 inward(-sd.outward.x(), -sd.outward.y(), 0.0);  // toward the hole's axis
+  // The other face of a mitred corner, when the point is past it too (a crease).
+  const std::optional<SectionDistance> partner = hole.mitre_partner(pt.head<2>());
+  const double f2 = partner ? partner->distance_mm : -std::numeric_limits<double>::infinity();
+  const Vec3 inward2 = partner ? Vec3(-partner->outward.x(), -partner->outward.y(), 0.0) : inward;
   if (f >= c) out.offer(-z, Vec3::UnitZ(), Feature::kFace);
   if (c > 0.0 && z > -c - 1e-9) {
     const double e = f - (c + z);  // horizontal excess past the chamfer surface
     const double foot_z = z + 0.5 * e;
     if (foot_z <= 0.0 && foot_z >= -c) {
-      out.offer(e * std::sqrt(0.5), (inward + Vec3::UnitZ()) * std::sqrt(0.5), Feature::kChamfer);
+      const Vec3 n1 = (inward + Vec3::UnitZ()) * std::sqrt(0.5);
+      const double e2 = f2 - (c + z);
+      if (e2 > 0.0) {
+        const Vec3 n2 = (inward2 + Vec3::UnitZ()) * std::sqrt(0.5);
+        offer_crease(e * std::sqrt(0.5), n1, e2 * std::sqrt(0.5), n2, Feature::kChamfer, out);
+      } else {
+        out.offer(e * std::sqrt(0.5), n1, Feature::kChamfer);
+      }
     }
   }
-  if (z <= -c && z >= -depth) out.offer(f, inward, Feature::kWall);
+  if (z <= -c && z >= -depth) {
+    if (f2 > 0.0) {
+      offer_crease(f, inward, f2, inward2, Feature::kWall, out);
+    } else {
+      out.offer(f, inward, Feature::kWall);
+    }
+  }
   if (z < -depth) {
     if (f < 0.0) {
       out.offer(-depth - z, Vec3::UnitZ(), Feature::kBottom);
@@ -184,15 +229,16 @@ static bool block_penetration(const Vec3& pt, const Section& hole, const PartsCo
   return std::isfinite(out.depth);
 }
 
-void ContactModel::add_contact(const Vec3& point, const Vec3& normal, double depth,
-                               const Vec3& slip, double height, Feature feature, const Vec3& p,
-                               Evaluation& out, bool record) noexcept {
+void ContactModel::add_contact(const Vec3& point, const Vec3& normal, const Vec3& normal2,
+                               double depth, const Vec3& slip, double height, Feature feature,
+                               const Vec3& p, Evaluation& out, bool record) noexcept {
   const double kn = numerics_.normal_stiffness;
   const double kt = numerics_.tangential_stiffness;
   const double fn = kn * depth;
-  const Vec3 st = slip - slip.dot(normal) * normal;
+  // The constrained directions: the normal, and in a crease also normal2 (see Penetration).
+  const Mat3 nn = normal * normal.transpose() + normal2 * normal2.transpose();
+  const Vec3 st = slip - nn * slip;
   const Vec3 ft_trial = -kt * st;
-  const Mat3 nn = normal * normal.transpose();
   Vec3 force;
   Mat3 k;
   bool slipping = false;
@@ -239,14 +285,16 @@ void ContactModel::evaluate(const Vec3& p, const Mat3& r, Evaluation& out, bool 
       continue;
     }
     const Vec3 stuck_at = anchor.active ? anchor.value : Vec3(p_start_ + r_start_ * peg_points_[i]);
-    add_contact(pt, pen.normal, pen.depth, pt - stuck_at, 0.0, pen.feature, p, out, record);
+    add_contact(pt, pen.normal, pen.normal2, pen.depth, pt - stuck_at, 0.0, pen.feature, p, out,
+                record);
     if (out.commit) {
       const ContactSample& s = samples_.back();
       anchor.active = true;
       anchor.value = stuck_at;
       if (s.slipping) {
         const Vec3 slip = pt - stuck_at;
-        const Vec3 st = slip - slip.dot(pen.normal) * pen.normal;
+        const Vec3 st =
+            slip - slip.dot(pen.normal) * pen.normal - slip.dot(pen.normal2) * pen.normal2;
         anchor.value = pt - st.normalized() * (mu_fn_per_kt * s.normal_force);
       }
     }
@@ -298,7 +346,7 @@ void ContactModel::evaluate(const Vec3& p, const Mat3& r, Evaluation& out, bool 
     const Vec3 material =
         anchor.active ? anchor.value : Vec3(r_start_.transpose() * (e - p_start_));
     const Vec3 slip = (p + r * material) - e;
-    add_contact(e, normal, depth, slip, q.z(), feature, p, out, record);
+    add_contact(e, normal, Vec3::Zero(), depth, slip, q.z(), feature, p, out, record);
     if (out.commit) {
       const ContactSample& s = samples_.back();
       anchor.active = true;

@@ -171,9 +171,10 @@ class ContactModel {
 
   void evaluate(const Eigen::Vector3d& p, const Eigen::Matrix3d& r, Evaluation& out,
                 bool record) noexcept;
-  void add_contact(const Eigen::Vector3d& point, const Eigen::Vector3d& normal, double depth,
-                   const Eigen::Vector3d& slip, double height, Feature feature,
-                   const Eigen::Vector3d& p, Evaluation& out, bool record) noexcept;
+  void add_contact(const Eigen::Vector3d& point, const Eigen::Vector3d& normal,
+                   const Eigen::Vector3d& normal2, double depth, const Eigen::Vector3d& slip,
+                   double height, Feature feature, const Eigen::Vector3d& p, Evaluation& out,
+                   bool record) noexcept;
   [[nodiscard]] bool penetrates(const Eigen::Vector3d& p, const Eigen::Matrix3d& r) noexcept;
   bool newton(const Eigen::Vector3d& p_cmd, const Eigen::Matrix3d& r_cmd) noexcept;
   bool solve_substep(const Pose6& from, const Pose6& to, int halvings) noexcept;

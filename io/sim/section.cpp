@@ -55,6 +55,18 @@ SectionDistance Section::distance(const Eigen::Vector2d& p, double grow_mm) cons
   return {0.0, {1.0, 0.0}};
 }
 
+std::optional<SectionDistance> Section::mitre_partner(const Eigen::Vector2d& p,
+                                                      double grow_mm) const noexcept {
+  if (kind_ == SectionKind::kCircular) return std::nullopt;
+  if (kind_ == SectionKind::kRadiusedSquare && p.x() > a_ - rho_ && p.y() > a_ - rho_)
+    return std::nullopt;
+  const double half = a_ + grow_mm;
+  const double ax = std::abs(p.x());
+  const double ay = std::abs(p.y());
+  if (ax >= ay) return SectionDistance{ay - half, {0.0, p.y() >= 0.0 ? 1.0 : -1.0}};
+  return SectionDistance{ax - half, {p.x() >= 0.0 ? 1.0 : -1.0, 0.0}};
+}
+
 double Section::perimeter_mm(double grow_mm) const noexcept {
   const double h = a_ + grow_mm;
   switch (kind_) {

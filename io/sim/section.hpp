@@ -22,6 +22,7 @@
 // allocation free except outline(), which fills a caller-provided vector (setup time).
 #include <Eigen/Core>
 #include <cstdint>
+#include <optional>
 #include <string_view>
 #include <vector>
 
@@ -53,6 +54,14 @@ class Section {
   /// Signed distance of (x, y) to the outline grown outward by `grow_mm` (>= 0).
   [[nodiscard]] SectionDistance distance(const Eigen::Vector2d& p,
                                          double grow_mm = 0.0) const noexcept;
+
+  /// At a mitred (sharp) corner, the side distance() did not choose: for a square corner
+  /// distance() answers with the nearer-to-outside of the two sides, max(|x|,|y|) - a; this is
+  /// the other one, min(|x|,|y|) - a, with its outward direction. A point beyond both sides
+  /// of a hole's corner lies past a crease, where the contact model needs both. nullopt where
+  /// no mitre is (the circle, the rounded corner).
+  [[nodiscard]] std::optional<SectionDistance> mitre_partner(const Eigen::Vector2d& p,
+                                                             double grow_mm = 0.0) const noexcept;
 
   /// Appends `count` points on the outline grown by `grow_mm`, spaced evenly by arc length and
   /// including every corner; the circle starts at angle 0, so 0°, 90°, 180°, 270° are always

@@ -257,6 +257,38 @@ TEST(ContactAnalytic, ThePegTiltsByTheMomentAboutTheComplianceCentre) {
   }
 }
 
+// A square peg offset along the diagonal lands its bottom edges on both faces of the mitred
+// chamfer at once, its corner in the crease between them. The configuration is symmetric about
+// the diagonal, so the wrench must be too (fx = fy, mz = 0), and pressing further loads it
+// smoothly. Taking the nearer face alone flipped the corner's normal between the faces across
+// the diagonal: Newton cycled between the mirror states, no substep converged, and fz jumped
+// between 3 and 64 lb from one 0.1 mm to the next (issue #13's square-peg force limits).
+TEST(ContactAnalytic, ASquarePegInTheChamfersCreaseLoadsSymmetricallyAndSmoothly) {
+  for (const double h : {0.0, 150.0}) {
+    for (const auto& [sx, sy] : {std::pair{-1.0, -1.0}, {1.0, -1.0}, {1.0, 1.0}, {-1.0, 1.0}}) {
+      ContactModel m(parts_for("square-chamfered"), SupportStiffness{15.0, 30.0, h});
+      m.reset(pose(2.5 * sx, 2.5 * sy, 1.0));
+      double last_fz = 0.0;
+      for (int k = 0; k <= 14; ++k) {
+        const double z = -1.6 - 0.1 * k;
+        const ContactResult& r = m.move_to(pose(2.5 * sx, 2.5 * sy, z));
+        const auto where = ::testing::Message()
+                           << "h " << h << " quadrant " << sx << "," << sy << " z " << z;
+        ASSERT_TRUE(r.converged) << where;
+        ASSERT_EQ(r.state, ContactState::kChamfer) << where;
+        EXPECT_NEAR(r.wrench_world.fx() * sx, r.wrench_world.fy() * sy,
+                    1e-3 * std::abs(r.wrench_world.fx()) + 1e-4)
+            << where;
+        EXPECT_LT(r.wrench_world.fx() * sx, 0.0) << where;  // pushed back toward the axis
+        EXPECT_NEAR(r.wrench_world.mz(), 0.0, 1e-3) << where;
+        EXPECT_GT(r.wrench.fz(), last_fz) << where;        // loads as it is pressed
+        EXPECT_LT(r.wrench.fz() - last_fz, 2.0) << where;  // a 0.1 mm press: no jump
+        last_fz = r.wrench.fz();
+      }
+    }
+  }
+}
+
 // Contact labels follow the load: the peg on the hole's bottom is "bottom" (its load spread
 // over every outline sample), the radiused-square on its chamfer is "chamfer".
 TEST(ContactAnalytic, LabelsFollowTheLoad) {
