@@ -1,12 +1,17 @@
 # GoogleTest suites, one folder per layer. Labels: `unit`, `concurrency` (also built and run
 # under ThreadSanitizer), `integration` (real processes over ptys and shared memory), `fault`.
-add_library(rac_test_support STATIC support/alloc_counter.cpp support/temp_dir.cpp)
+# TempDir checks every report.json a test leaves in it (support/report_check.hpp) with
+# tests/report/check_reports.py: python3 with python3-jsonschema (scripts/setup installs it).
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_library(rac_test_support STATIC support/alloc_counter.cpp support/temp_dir.cpp
+            support/report_check.cpp)
 target_include_directories(rac_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(rac_test_support PUBLIC GTest::gtest PRIVATE rac_warnings)
 # Where tests find our executables and the source tree (RAC_BIN_DIR / RAC_SOURCE_DIR in the
 # environment override these).
 target_compile_definitions(rac_test_support PRIVATE
-  RAC_DEFAULT_BIN_DIR="${CMAKE_BINARY_DIR}/bin" RAC_DEFAULT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  RAC_DEFAULT_BIN_DIR="${CMAKE_BINARY_DIR}/bin" RAC_DEFAULT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  RAC_PYTHON3="${Python3_EXECUTABLE}")
 
 # rac_add_gtest(NAME SOURCES a.cpp... LIBS lib... LABELS unit|concurrency|integration|fault)
 function(rac_add_gtest name)

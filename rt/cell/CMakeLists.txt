@@ -5,6 +5,7 @@ add_library(rac_cell STATIC
   campaign/campaign_plots.cpp
   campaign/campaign_report.cpp
   campaign/campaign_runner.cpp
+  campaign/fault_record.cpp
   campaign/cellsim_process.cpp
   campaign/run_identity.cpp
   campaign/simulated_cell.cpp
@@ -15,6 +16,7 @@ add_library(rac_cell STATIC
   config/toml_reader.cpp
   controller/alter_motion_port.cpp
   controller/cell_controller.cpp
+  controller/fault_records.cpp
   controller/sampler_sensor_port.cpp
   controller/sampler_thread.cpp
   controller/supervisor_contact_probe.cpp

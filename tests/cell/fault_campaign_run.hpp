@@ -1,7 +1,8 @@
 #pragma once
 // Test support for the end-to-end fault tests of issue 14 (tests/cell/test_faults_*.cpp): one
-// `rac campaign` run in its own directory, its report and event log, and a config copy with
-// edits. tests/cell/test_campaign_faults.cpp builds its richer checks on the same run.
+// `rac campaign` run in its own directory, its report, fault records and event log, and a
+// config copy with edits. tests/cell/test_campaign_faults.cpp builds its richer checks on the same
+// run.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -40,12 +41,40 @@ struct CampaignRun {
   [[nodiscard]] std::string result(std::size_t i) const {
     return insertion(i).at("result").get<std::string>();
   }
+  /// The event log: rac's log lines (spdlog, on stderr) without their stamp, oldest first.
+  /// Every fault's detail is one of them, beside the other events (link counters, ALTER
+  /// started, planned faults).
   [[nodiscard]] std::vector<std::string> events() const {
+    static const std::string kTag = "] [rac] [";
     std::vector<std::string> out;
-    if (report.contains("faults")) {
-      for (const auto& f : report.at("faults")) out.push_back(f.get<std::string>());
+    std::istringstream lines(output);
+    for (std::string line; std::getline(lines, line);) {
+      const auto at = line.find(kTag);
+      if (at == std::string::npos) continue;
+      const auto level_end = line.find("] ", at + kTag.size());
+      if (level_end != std::string::npos) out.push_back(line.substr(level_end + 2));
     }
     return out;
+  }
+  /// The report's fault records (report.json "faults").
+  [[nodiscard]] std::vector<json> faults() const {
+    std::vector<json> out;
+    if (report.contains("faults")) {
+      for (const auto& f : report.at("faults")) out.push_back(f);
+    }
+    return out;
+  }
+  /// The fault records of `kind` (safety_trip, link_event, ...) and, unless "", `cause`.
+  [[nodiscard]] std::vector<json> faults(const std::string& kind,
+                                         const std::string& cause = "") const {
+    std::vector<json> out;
+    for (const auto& f : faults()) {
+      if (f.at("kind") == kind && (cause.empty() || f.at("cause") == cause)) out.push_back(f);
+    }
+    return out;
+  }
+  [[nodiscard]] int count_faults(const std::string& kind, const std::string& cause = "") const {
+    return static_cast<int>(faults(kind, cause).size());
   }
   // The first event line containing `what`, or "".
   [[nodiscard]] std::string event(const std::string& what) const {
@@ -62,6 +91,7 @@ struct CampaignRun {
   [[nodiscard]] std::string all_events() const {
     std::string out;
     for (const auto& e : events()) out += "  " + e + "\n";
+    for (const auto& f : faults()) out += "  record " + f.dump() + "\n";
     return out;
   }
 };

@@ -10,6 +10,7 @@
 //    fault, whatever the link went through).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -72,8 +73,8 @@ bool proper(const json& insertion) {
   return kProper.count(insertion.at("result").get<std::string>()) != 0;
 }
 
-// Safety trips in the event log ("t=... safety <cause> value=...").
-int safety_trips(const CampaignRun& run) { return run.count_events(" safety "); }
+// Safety trips among the report's fault records.
+int safety_trips(const CampaignRun& run) { return run.count_faults("safety_trip"); }
 
 // The PKB file is untouched; the EKB the controller saved (if it learnt anything) loads, and
 // holds the PKB's pairs first, then exactly the patterns the report says were accepted.
@@ -167,10 +168,16 @@ void expect_safe_stop_then_resume(const CampaignRun& run, const std::string& res
   ASSERT_EQ(run.exit_code, 0) << run.output;
   ASSERT_EQ(run.report.at("insertions").size(), 2u);
   EXPECT_EQ(run.insertion(0).at("result"), result) << run.insertion(0).dump();
+  // The trip as the report records it: insertion 1, one of the causes, its log line.
   bool named = false;
-  for (const auto& cause : causes) named = named || !run.event(" safety " + cause + " ").empty();
+  for (const auto& cause : causes) {
+    for (const auto& trip : run.faults("safety_trip", cause)) {
+      named = named || trip.at("insertion") == 1;
+      EXPECT_NE(trip.at("detail").get<std::string>().find("safe state"), std::string::npos) << trip;
+      EXPECT_NE(run.event(trip.at("detail").get<std::string>()), "") << "not in the log: " << trip;
+    }
+  }
   EXPECT_TRUE(named) << run.all_events();
-  EXPECT_NE(run.event("safe state"), "");
   expect_exact_increments(run, 1);
   EXPECT_TRUE(proper(run.insertion(1))) << run.insertion(1).dump() << "\n" << run.all_events();
   EXPECT_GT(run.insertion(1).at("total_motions").get<int>(), 10);
@@ -252,7 +259,7 @@ TEST(CampaignRealClock, ThreeInsertionsOnTheRealClockAllSucceedWithNoSafetyTrip)
                  << "(up to " << sim.at("late_delay_max_us") << " us beyond the wire; host "
                  << "turnaround max " << alter.at("turnaround_us").at("max") << " us)";
   }
-  EXPECT_EQ(run.count_events(" safety "), 0) << run.all_events();
+  EXPECT_EQ(run.count_faults("safety_trip"), 0) << run.all_events();
   EXPECT_EQ(alter.at("aborts").get<int>(), 0) << run.all_events();
   EXPECT_EQ(alter.at("repeated").get<int>(), 0) << run.all_events();
   for (std::size_t i = 0; i < 3; ++i) {
@@ -312,7 +319,14 @@ TEST(CampaignFaults, ALineBreakStopsTheInsertionSafelyAndTheCellStaysStopped) {
   EXPECT_EQ(run.insertion(0).at("result"), "alter_abort") << run.insertion(0).dump();
   EXPECT_NE(run.event("as VAL fault break@+1"), "") << run.all_events();
   EXPECT_NE(run.event("ALTER line broken"), "") << run.all_events();
-  EXPECT_NE(run.event(" safety alter_abort "), "") << run.all_events();
+  const auto trips = run.faults("safety_trip", "alter_abort");
+  ASSERT_EQ(trips.size(), 1u) << run.all_events();
+  EXPECT_EQ(trips[0].at("insertion"), 1) << trips[0];
+  EXPECT_EQ(trips[0].at("injected"), true) << trips[0];  // the break was injected this session
+  const auto link = run.faults("link_event", "link_lost");
+  ASSERT_FALSE(link.empty()) << run.all_events();
+  EXPECT_NE(link[0].at("detail").get<std::string>().find("ALTER line broken"), std::string::npos);
+  EXPECT_EQ(run.count_faults("fault_injected", "line-break"), 1) << run.all_events();
   EXPECT_GE(run.insertion(0).at("total_motions").get<int>(), 4);
   expect_exact_increments(run, 1);
   // The line cannot come back by itself: the operator's reset must refuse, and the second
@@ -333,7 +347,7 @@ TEST(CampaignFaults, ASilentValStopsTheInsertionAndTheNextSessionRunsCleanly) {
   // confirmation timeout (10 periods) see it first, the cause is the lost link.
   expect_safe_stop_then_resume(run, "alter_abort", {"alter_abort", "link_lost"});
   EXPECT_NE(run.event("as VAL fault silent@+1"), "") << run.all_events();
-  EXPECT_EQ(run.count_events(" safety "), 1) << run.all_events();
+  EXPECT_EQ(run.count_faults("safety_trip"), 1) << run.all_events();
   // VAL's silence belonged to that session (the controller cleared VAL's fault plan): the
   // second session started and stayed out of the safe state to its end.
   EXPECT_EQ(run.count_events("ALTER started"), 2) << run.all_events();
@@ -346,15 +360,29 @@ TEST(CampaignFaults, AFrozenSensorIsASensorFaultAndTheCellResumesAfterIt) {
   CampaignRun run;
   run_campaign(run, "--insertions 2 --inject sensor-freeze@insertion=1,step=5:200ms");
   EXPECT_NE(run.event("as sensor fault SENSOR FREEZE 200.000"), "") << run.all_events();
-  EXPECT_EQ(run.event("refused"), "") << run.all_events();
+  EXPECT_EQ(run.count_faults("injection_refused"), 0) << run.all_events();
+  const auto sent = run.faults("fault_injected", "sensor-freeze");
+  ASSERT_EQ(sent.size(), 1u) << run.all_events();
+  EXPECT_EQ(sent[0].at("insertion"), 1);
+  EXPECT_EQ(sent[0].at("injected"), true);
   expect_safe_stop_then_resume(run, "sensor_fault", {"sensor_fault"});
-  // Latched, the cause trips again every sampler cycle until the reset: it is logged once,
-  // with its flags in words, the counter that stopped, and that it was injected.
-  EXPECT_EQ(run.count_events(" safety "), 1) << run.all_events();
-  const std::string trip = run.event(" safety sensor_fault ");
-  EXPECT_NE(trip.find("stale (count1 stopped"), std::string::npos) << trip;
-  EXPECT_NE(trip.find("sensor_fault (latched)"), std::string::npos) << trip;
-  EXPECT_NE(trip.find("injected (SENSOR FREEZE 200.000)"), std::string::npos) << trip;
+  // Latched, the cause trips again every sampler cycle until the reset: it is recorded once,
+  // in insertion 1, with its flags in words (the counter that stopped) and as injected.
+  ASSERT_EQ(run.count_faults("safety_trip"), 1) << run.all_events();
+  const json trip = run.faults("safety_trip", "sensor_fault").at(0);
+  EXPECT_EQ(trip.at("insertion"), 1) << trip;
+  EXPECT_EQ(trip.at("injected"), true) << trip;
+  const auto flags = trip.at("flags").get<std::vector<std::string>>();
+  EXPECT_EQ(std::count(flags.begin(), flags.end(), "stale"), 1) << trip;
+  EXPECT_EQ(std::count(flags.begin(), flags.end(), "count1_stopped"), 1) << trip;
+  EXPECT_EQ(std::count(flags.begin(), flags.end(), "sensor_fault_latched"), 1) << trip;
+  EXPECT_GE(trip.at("time_s").get<double>(), sent[0].at("time_s").get<double>()) << trip;
+  EXPECT_TRUE(trip.at("value").is_null()) << trip;
+  // The line people read says the same.
+  const std::string line = trip.at("detail").get<std::string>();
+  EXPECT_NE(line.find("stale (count1 stopped"), std::string::npos) << line;
+  EXPECT_NE(line.find("injected (SENSOR FREEZE 200.000)"), std::string::npos) << line;
+  EXPECT_EQ(run.event(" safety sensor_fault "), line) << "the log shows the record's detail";
   const int motions = run.insertion(0).at("total_motions").get<int>();
   EXPECT_GE(motions, 4);  // it stopped at the fault, not before...
   EXPECT_LE(motions, 5);  // ...and at once (the step in flight at most)
@@ -364,14 +392,18 @@ TEST(CampaignFaults, ASaturatedChannelIsReportedAsASensorFaultNotAForceLimit) {
   CampaignRun run;
   run_campaign(run, "--insertions 2 --inject saturate@insertion=1,step=5:fz");
   EXPECT_NE(run.event("as sensor fault SENSOR SATURATE fz 100"), "") << run.all_events();
-  EXPECT_EQ(run.event("refused"), "") << run.all_events();
+  EXPECT_EQ(run.count_faults("injection_refused"), 0) << run.all_events();
   expect_safe_stop_then_resume(run, "sensor_fault", {"sensor_fault"});
   // The rail reads ~100 lb: not a force, so no second, wrong cause.
-  EXPECT_EQ(run.event(" safety force_limit "), "") << run.all_events();
-  EXPECT_EQ(run.count_events(" safety "), 1) << run.all_events();
-  const std::string trip = run.event(" safety sensor_fault ");
-  EXPECT_NE(trip.find("saturated"), std::string::npos) << trip;
-  EXPECT_NE(trip.find("injected (SENSOR SATURATE fz 100)"), std::string::npos) << trip;
+  EXPECT_EQ(run.count_faults("safety_trip", "force_limit"), 0) << run.all_events();
+  ASSERT_EQ(run.count_faults("safety_trip"), 1) << run.all_events();
+  const json trip = run.faults("safety_trip", "sensor_fault").at(0);
+  const auto flags = trip.at("flags").get<std::vector<std::string>>();
+  EXPECT_EQ(std::count(flags.begin(), flags.end(), "saturated"), 1) << trip;
+  EXPECT_EQ(trip.at("injected"), true) << trip;
+  EXPECT_NE(trip.at("detail").get<std::string>().find("injected (SENSOR SATURATE fz 100)"),
+            std::string::npos)
+      << trip;
   EXPECT_LE(run.insertion(0).at("total_motions").get<int>(), 5);
 }
 

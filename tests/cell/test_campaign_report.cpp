@@ -49,7 +49,7 @@ TEST(CampaignReport, JsonHasTheDocumentedShapeWithIntegerCounts) {
 
 TEST(CampaignReport, AtomicWriteReplacesTheWholeFileAndLeavesNoTemporary) {
   rac::test::TempDir d;
-  const auto f = d / "report.json";
+  const auto f = d / "atomic.txt";  // not a report: TempDir checks every report.json
   write_file_atomically(f, "first\n");
   write_file_atomically(f, "second\n");
   std::ifstream in(f);

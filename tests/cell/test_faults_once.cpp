@@ -27,6 +27,7 @@ TEST(FaultsOnce, ACycleFaultThatAbortsASessionDoesNotFireAgainInTheNext) {
   EXPECT_TRUE(proper(run.result(1))) << run.insertion(1).dump() << run.all_events();
   EXPECT_TRUE(proper(run.result(2))) << run.insertion(2).dump() << run.all_events();
   EXPECT_EQ(run.count_events(" as VAL fault drop@"), 2) << run.all_events();
+  EXPECT_EQ(run.count_faults("fault_injected", "drop-request"), 2) << run.all_events();
 }
 
 TEST(FaultsOnce, AnOversizedFrameIsCountedInTheLinkCounters) {
@@ -79,7 +80,7 @@ TEST(FaultsOnce, TwoAlterStallsBothFireLateTwiceAborts) {
   ASSERT_EQ(run->report.at("insertions").size(), 1u) << run->output;
   EXPECT_GE(run->report.at("alter").at("late").get<int>(), 2) << run->all_events();
   EXPECT_EQ(run->result(0), "alter_abort") << run->insertion(0).dump() << run->all_events();
-  EXPECT_EQ(run->count_events(" safety alter_abort "), 1) << run->all_events();
+  EXPECT_EQ(run->count_faults("safety_trip", "alter_abort"), 1) << run->all_events();
 }
 
 TEST(FaultsOnce, ALateTwiceStreakAborts) {
@@ -93,8 +94,8 @@ TEST(FaultsOnce, ANearMissStreakIsItsOwnCause) {
   RAC_REAL_CLOCK_RUN(run, "--inject alter-stall@cycle=40,count=3:11ms");
   EXPECT_GE(run->report.at("alter").at("near_misses").get<int>(), 2) << run->all_events();
   EXPECT_EQ(run->result(0), "alter_near_misses") << run->insertion(0).dump() << run->all_events();
-  EXPECT_EQ(run->count_events(" safety alter_near_misses "), 1) << run->all_events();
-  EXPECT_EQ(run->count_events(" safety alter_abort "), 0) << run->all_events();
+  EXPECT_EQ(run->count_faults("safety_trip", "alter_near_misses"), 1) << run->all_events();
+  EXPECT_EQ(run->count_faults("safety_trip", "alter_abort"), 0) << run->all_events();
 }
 
 }  // namespace

@@ -16,8 +16,8 @@ TEST(FaultsSafetyCauses, AValEStopIsItsOwnCauseAndEndsTheCampaignForTheOperator)
   run_campaign(run, "circular-chamfered", "--insertions 3 --inject val-estop@cycle=30");
   ASSERT_EQ(run.report.at("insertions").size(), 3u) << run.output;
   EXPECT_EQ(run.result(0), "val_estop") << run.insertion(0).dump();
-  EXPECT_EQ(run.count_events(" safety val_estop "), 1) << run.all_events();
-  EXPECT_EQ(run.count_events(" safety alter_abort "), 0) << run.all_events();
+  EXPECT_EQ(run.count_faults("safety_trip", "val_estop"), 1) << run.all_events();
+  EXPECT_EQ(run.count_faults("safety_trip", "alter_abort"), 0) << run.all_events();
   for (std::size_t i = 1; i < 3; ++i) {  // no automatic reset and resume after VAL's e-stop
     EXPECT_EQ(run.result(i), "stopped") << run.insertion(i).dump();
     EXPECT_NE(run.insertion(i).at("comment").get<std::string>().find("val_estop"),
@@ -61,9 +61,13 @@ TEST(FaultsSafetyCauses, TheMotionEnvelopeRefusesAMoveBeforeItIsSentWhateverTheP
   run_campaign(run, "envelope-test", "", config);
   ASSERT_EQ(run.report.at("insertions").size(), 1u) << run.output;
   EXPECT_EQ(run.result(0), "motion_envelope") << run.insertion(0).dump() << run.all_events();
-  EXPECT_EQ(run.count_events(" safety motion_envelope "), 1) << run.all_events();
+  EXPECT_EQ(run.count_faults("safety_trip", "motion_envelope"), 1) << run.all_events();
   EXPECT_EQ(run.count_events("motion envelope: a move was refused before it was sent: lateral"), 1)
       << run.all_events();
+  const auto refused = run.faults("motion_envelope", "motion_envelope");
+  ASSERT_EQ(refused.size(), 1u) << run.all_events();
+  EXPECT_EQ(refused[0].at("insertion"), 1) << refused[0];
+  EXPECT_GT(refused[0].at("value").get<double>(), 0.5) << "the excursion beyond the limit";
   for (const auto& [x, y] : trace_xy(run, 1)) {
     EXPECT_LE(std::abs(x), 0.5 + 1e-6) << "VAL moved outside the envelope";
     EXPECT_LE(std::abs(y), 0.5 + 1e-6) << "VAL moved outside the envelope";

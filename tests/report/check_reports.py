@@ -3,7 +3,8 @@
 folder, searched recursively) against the JSON Schema SCHEMA (python3-jsonschema, Draft 2020-12),
 and loads every trace CSV (traces/insertion-NNN.csv) with Python's csv module in strict mode:
 the header and every row must have the same number of fields, and the contact column must be
-filled on every row of a simulated campaign's trace. Prints one line per file; exits 1 on the
+filled on every row of a simulated campaign's trace on the lock-step clock. The C++ tests run
+it on every report they write (tests/support/report_check.hpp). Prints one line per file; exits 1 on the
 first kind of failure with the file, the row and what is wrong; 2 when nothing was found."""
 import csv
 import json
@@ -68,7 +69,10 @@ def main():
     for path in reports:
         report = check_report(validator, path)
         failed |= report is None
-        simulated = report is not None and (report.get("config") or {}).get("sensor", {}).get("source") == "sim"
+        # cellsim answers the contact state only on the lock-step clock (a simulated sensor on
+        # the real clock leaves the column empty).
+        simulated = (report is not None and report.get("clock") == "sim" and
+                     (report.get("config") or {}).get("sensor", {}).get("source") == "sim")
         for trace in sorted((path.parent / "traces").glob("insertion-*.csv")):
             problems = check_trace(trace, simulated)
             for p in problems[:5]:

@@ -269,7 +269,7 @@ void add_status(console::CommandRegistry& reg, CellController& cell, console::Jo
   reg.add_simple("latency", "histogram summaries of the three loops and the ALTER deadline monitor",
                  [&](const CommandCall&) { return ok(cell.latency_line()); });
   reg.add_simple("faults", "the event log (safety trips, link events)", [&](const CommandCall&) {
-    const auto events = cell.faults();
+    const auto events = cell.event_log();
     std::string out = std::to_string(events.size()) + " events";
     const std::size_t from = events.size() > 20 ? events.size() - 20 : 0;
     for (std::size_t i = from; i < events.size(); ++i) out += " | " + events[i];

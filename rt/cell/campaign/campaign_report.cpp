@@ -76,6 +76,17 @@ nlohmann::json insertion_json(const InsertionReport& r) {
   return j;
 }
 
+nlohmann::json fault_json(const FaultRecord& f) {
+  return {{"kind", to_string(f.kind)},
+          {"insertion", f.insertion ? nlohmann::json(*f.insertion) : nlohmann::json(nullptr)},
+          {"time_s", f.time_s},
+          {"cause", f.cause},
+          {"value", f.value ? nlohmann::json(*f.value) : nlohmann::json(nullptr)},
+          {"flags", f.flags},
+          {"injected", f.injected},
+          {"detail", f.detail}};
+}
+
 std::string offset_text(const std::array<double, 3>& o) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "(%.2f, %.2f, %.2f)", o[0], o[1], o[2]);
@@ -259,7 +270,8 @@ std::string to_json(const CampaignReport& r) {
              {"mlockall", r.rt.mlockall},
              {"isolated_cpus", r.rt.isolated_cpus},
              {"preempt_rt", r.rt.preempt_rt}};
-  j["faults"] = r.faults;
+  j["faults"] = nlohmann::json::array();
+  for (const auto& f : r.faults) j["faults"].push_back(fault_json(f));
   j["summary"] = summary_json(summarise(r));
   return j.dump(2) + "\n";
 }

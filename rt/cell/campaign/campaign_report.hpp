@@ -13,13 +13,15 @@
 #include <vector>
 
 #include "rt/cell/campaign/display_units.hpp"
+#include "rt/cell/campaign/fault_record.hpp"
 #include "rt/cell/campaign/run_identity.hpp"
 #include "rt/core/latency_histogram.hpp"
 
 namespace rac::cell {
 
 /// report.json's "schema_version" (docs/report.schema.json); raised on an incompatible change.
-inline constexpr int kReportSchemaVersion = 1;
+/// 2: "faults" became structured records (FaultRecord) instead of the event log's lines.
+inline constexpr int kReportSchemaVersion = 2;
 
 /// One step of an insertion, for the per-insertion trace CSV and plots.
 struct StepTrace {
@@ -49,8 +51,9 @@ struct InsertionReport {
   int total_motions = 0;
   double processing_time_s = 0;  // NNC sensing + train + test
   double insertion_time_s = 0;   // on the clock that ran
-  std::string result =
-      "stopped";  // ok | force_limit | oscillation | timeout | alter_abort | sensor_fault | stopped
+  // ok | force_limit | oscillation | timeout | alter_abort | alter_near_misses | sensor_fault |
+  // motion_envelope | val_estop | stopped
+  std::string result = "stopped";
   double max_force_lb = 0;
   double mean_force_lb = 0;
   double depth_mm = 0;
@@ -85,7 +88,7 @@ struct CampaignReport {
   SamplerFigures sampler;
   rt::LatencySummary predict, retrain;
   RtFigures rt;
-  std::vector<std::string> faults;  // safety events, in order
+  std::vector<FaultRecord> faults;  // safety trips, link faults, injections, in order
   RunIdentity identity;             // seed, start, configuration, profile (when known)
 };
 

@@ -9,6 +9,7 @@
 #include <cstdio>
 
 #include "nnc/kb_file.hpp"
+#include "rt/cell/controller/fault_records.hpp"
 #include "rt/cell/controller/supervisor_contact_probe.hpp"
 #include "rt/cell/insertion/insertion_procedure.hpp"
 #include "rt/core/realtime_thread.hpp"
@@ -56,12 +57,6 @@ AlterSchedulerConfig alter_config(const AlterConfig& a, int baud) {
   c.max_linear_step = a.max_linear_mm;
   c.max_angle_step = a.max_angular_deg;
   return c;
-}
-
-std::string event_text(const LinkEvent& e) {
-  char t[32];
-  std::snprintf(t, sizeof t, "t=%.3f link ", rt::to_seconds(e.time));
-  return t + describe(e);  // the scheduler's own wording (alter_events.cpp)
 }
 
 // The simulated VAL's fault for a campaign fault (io/val/sim/fault_plan.hpp), or "".
@@ -257,9 +252,62 @@ WrenchSample CellController::latest_wrench() const {
   return latest_drained_;
 }
 
-std::vector<std::string> CellController::faults() const {
+std::vector<std::string> CellController::event_log() const {
   std::lock_guard lock(events_mutex_);
   return events_;
+}
+
+std::vector<FaultRecord> CellController::fault_records() const {
+  std::lock_guard lock(events_mutex_);
+  return fault_records_;
+}
+
+void CellController::record_fault(FaultRecord record) {
+  {
+    std::lock_guard lock(events_mutex_);
+    if (!record.insertion) record.insertion = insertion_at(rt::from_seconds(record.time_s));
+    fault_records_.push_back(record);
+  }
+  log_event(record.detail);
+}
+
+void CellController::record_fault(FaultRecordKind kind, std::string cause, std::string detail,
+                                  bool injected, std::optional<double> value) {
+  FaultRecord r;
+  r.kind = kind;
+  r.time_s = rt::to_seconds(clock_.now());
+  r.cause = std::move(cause);
+  r.value = value;
+  r.injected = injected;
+  r.detail = std::move(detail);
+  record_fault(std::move(r));
+}
+
+std::optional<int> CellController::insertion_at(rt::Nanos time) const {
+  for (const auto& s : spans_) {
+    if (s.index != 0 && time >= s.start && (!s.end || time <= *s.end)) return s.index;
+  }
+  return std::nullopt;
+}
+
+bool CellController::alter_fault_injected() const {
+  if (val_fault_sent_in_session_.load()) return true;
+  const std::uint64_t answered = alter_->cycles_answered();
+  const std::uint64_t first = session_first_cycle_.load();
+  std::lock_guard lock(trips_mutex_);
+  for (const auto& [start, count] : stall_windows_) {
+    if (start <= answered + 1 && start + count > first) return true;
+  }
+  return false;
+}
+
+void CellController::log_link_event(const LinkEvent& e) {
+  if (e.kind == LinkEventKind::kClamped) return;
+  if (auto record = link_fault_record(e, alter_fault_injected())) {
+    record_fault(std::move(*record));
+  } else {
+    log_event(link_event_text(e));
+  }
 }
 
 void CellController::drain_loop() {
@@ -278,9 +326,7 @@ void CellController::drain_loop() {
     }
     recorder_.pass_done();
     if (heartbeat_ && telemetry_samples_ != drained_before) heartbeat_();
-    while (auto e = link_events_.try_pop()) {
-      if (e->kind != LinkEventKind::kClamped) log_event(event_text(*e));
-    }
+    while (auto e = link_events_.try_pop()) log_link_event(*e);
     log_safety_trips();
     std::this_thread::sleep_for(std::chrono::milliseconds(2));  // not RT: plain sleep
   }
@@ -300,6 +346,8 @@ void CellController::log_safety_trips() {
   // A latched cause trips again every sampler cycle until the operator's reset: log each
   // activation once (a new activation has a new first trip time), not every trip. Called by
   // the drain and at the end of every insertion, so no trip is missing from its report.
+  // The ALTER side's attribution takes trips_mutex_ itself: ask before taking it.
+  const bool alter_injected = alter_fault_injected();
   std::lock_guard lock(trips_mutex_);
   const auto snap = safety_.snapshot();
   for (std::size_t i = 0; i < snap.size(); ++i) {
@@ -309,26 +357,17 @@ void CellController::log_safety_trips() {
     }
     if (snap[i].first_time == 0 || trips_logged_[i] == snap[i].first_time) continue;
     trips_logged_[i] = snap[i].first_time;
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "t=%.3f safety %s ", rt::to_seconds(snap[i].first_time),
-                  std::string(to_string(snap[i].cause)).c_str());
-    std::string what;
+    bool injected = false;
+    std::string by;
     if (snap[i].cause == SafetyCause::kSensorFault) {
-      // The value is the sampler's flags word: in words, and whether we caused it.
-      const auto flags = static_cast<std::uint32_t>(snap[i].value);
-      char hex[24];
-      std::snprintf(hex, sizeof hex, "flags=0x%x (", flags);
       const std::uint64_t fired = sensor_faults_fired_.load();
-      what = hex + describe_sample_flags(flags) + "), " +
-             (fired > sensor_faults_seen_ ? "injected (" + last_sensor_fault_ + ")"
-                                          : std::string("not injected"));
+      injected = fired > sensor_faults_seen_;
+      by = last_sensor_fault_;
       sensor_faults_seen_ = fired;
-    } else {
-      char v[48];
-      std::snprintf(v, sizeof v, "value=%.3f", snap[i].value);
-      what = v;
+    } else if (alter_side(snap[i].cause)) {
+      injected = alter_injected;
     }
-    log_event(buf + what + ": safe state (zero increments, NNC paused)");
+    record_fault(safety_trip_record(snap[i], injected, by));
   }
 }
 
@@ -349,9 +388,12 @@ bool CellController::start_alter_session(const InsertionPlan& plan) {
     const auto r = supervisor(place);
     if (!r.ok) throw CampaignError(std::string("cellsim refused ") + place + ": " + r.error);
   }
+  // A new session: VAL's faults of the last one are gone (forget_session_val_faults).
+  val_fault_sent_in_session_.store(false);
+  session_first_cycle_.store(alter_->cycles_answered() + 1);
   const auto r = supervisor("EXECUTE ALTER");
   if (!r.ok) {
-    log_event("EXECUTE ALTER failed: " + r.error);
+    record_fault(FaultRecordKind::kAlterSession, "alter_abort", "EXECUTE ALTER failed: " + r.error);
     return false;
   }
   plan_val_faults();
@@ -404,7 +446,7 @@ void CellController::log_envelope_breach(const EnvelopeBreach& breach, Insertion
                 "motion envelope: a move was refused before it was sent: %s excursion %.2f "
                 "beyond the limit %.2f (mm or deg from the start pose)",
                 to_string(breach.axis), breach.excursion, breach.limit);
-  log_event(buf);
+  record_fault(FaultRecordKind::kMotionEnvelope, "motion_envelope", buf, false, breach.excursion);
   if (!report.comment.empty()) report.comment += "; ";
   report.comment += buf;
 }
@@ -436,7 +478,8 @@ bool CellController::save_ekb(const nnc::KnowledgeBase& kb) {
         "EKB saved by rac after an accepted pattern (profile " + profile_.name + ")");
     return true;
   } catch (const std::exception& e) {
-    log_event(std::string("knowledge base not saved: ") + e.what());
+    record_fault(FaultRecordKind::kKnowledgeBase, "knowledge_base_error",
+                 std::string("knowledge base not saved: ") + e.what());
     return false;
   }
 }
@@ -460,8 +503,10 @@ void CellController::plan_val_faults() {
   for (const auto& spec : due) {
     const auto val = val_fault(spec, *spec.cycle - now);
     const auto r = supervisor("FAULT " + val);
-    log_event("inject " + spec.text + " as VAL fault " + val +
-              (r.ok ? "" : " refused: " + r.error));
+    record_injection(
+        spec, r.ok,
+        "inject " + spec.text + " as VAL fault " + val + (r.ok ? "" : " refused: " + r.error));
+    if (r.ok) val_fault_sent_in_session_.store(true);
     session_val_faults_.push_back({spec, r.ok ? planned_cycle(r) : 0});
   }
 }
@@ -501,16 +546,23 @@ std::optional<rt::SimClock::Registration> CellController::join_lockstep() {
   return sim->register_thread(kWorkerRank);
 }
 
+void CellController::record_injection(const InjectSpec& spec, bool sent, std::string detail) {
+  record_fault(sent ? FaultRecordKind::kFaultInjected : FaultRecordKind::kInjectionRefused,
+               std::string(to_string(spec.kind)), std::move(detail), sent);
+}
+
 void CellController::fire_fault(const InjectSpec& spec) {
   if (spec.kind == FaultKind::kNncStall) {
-    log_event("inject " + spec.text);
+    record_injection(spec, true, "inject " + spec.text);
     clock_.sleep_until(clock_.now() + rt::from_millis(*spec.millis));
     return;
   }
   const auto val = val_fault(spec, 1);
   const std::string command = !val.empty() ? "FAULT " + val : sensor_fault(spec);
   if (command.empty() || !links_.simulated) {
-    log_event("inject " + spec.text + ": not available on these links (needs the simulated cell)");
+    record_injection(
+        spec, false,
+        "inject " + spec.text + ": not available on these links (needs the simulated cell)");
     return;
   }
   if (val.empty() && spec.kind != FaultKind::kDrift) {
@@ -522,9 +574,11 @@ void CellController::fire_fault(const InjectSpec& spec) {
   }
   const auto r = supervisor_outside_lockstep(command);
   if (!val.empty()) session_val_faults_.push_back({spec, r.ok ? planned_cycle(r) : 0});
-  log_event("inject " + spec.text + " as " +
-            (val.empty() ? "sensor fault " + command : "VAL fault " + val) +
-            (r.ok ? "" : " refused: " + r.error));
+  if (!val.empty() && r.ok) val_fault_sent_in_session_.store(true);
+  record_injection(spec, r.ok,
+                   "inject " + spec.text + " as " +
+                       (val.empty() ? "sensor fault " + command : "VAL fault " + val) +
+                       (r.ok ? "" : " refused: " + r.error));
 }
 
 void CellController::before_step(int insertion, int step) {
@@ -532,7 +586,30 @@ void CellController::before_step(int insertion, int step) {
   for (const auto& spec : take_faults(insertion, step)) fire_fault(spec);
 }
 
+void CellController::open_insertion_span(int index) {
+  std::lock_guard lock(events_mutex_);
+  spans_[1] = spans_[0];
+  spans_[0] = {index, clock_.now(), std::nullopt};
+}
+
+void CellController::close_insertion_span() {
+  std::lock_guard lock(events_mutex_);
+  spans_[0].end = clock_.now();
+}
+
 InsertionReport CellController::insert(const InsertionPlan& plan, int index) {
+  open_insertion_span(index);
+  try {
+    InsertionReport report = insert_now(plan, index);
+    close_insertion_span();
+    return report;
+  } catch (...) {
+    close_insertion_span();
+    throw;
+  }
+}
+
+InsertionReport CellController::insert_now(const InsertionPlan& plan, int index) {
   // On the simulated clock this thread is a lock-step participant from the set-up to the end
   // of the session (unless its caller already made it one for a whole campaign).
   const auto participant = join_lockstep();
@@ -685,6 +762,8 @@ void CellController::inject(const InjectSpec& spec) {
       throw InjectSpecError(spec.text + ": " + std::to_string(HostFaultPlan::kMaxStalls) +
                             " stalls are planned already");
     }
+    std::lock_guard lock(trips_mutex_);
+    stall_windows_.emplace_back(*spec.cycle, count);
   } else {
     std::lock_guard lock(step_faults_mutex_);
     for (auto& one : expand_count(spec)) step_faults_.push_back(std::move(one));
@@ -740,7 +819,7 @@ void CellController::fill_figures(CampaignReport& report) {
   report.retrain = retrain_time_.summary();
   report.rt.sched_fifo = rt_.sched_fifo();
   report.rt.mlockall = rt_.mlockall;
-  report.faults = faults();
+  report.faults = fault_records();
 }
 
 std::string CellController::status_line() const {

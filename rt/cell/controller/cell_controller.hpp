@@ -9,14 +9,25 @@
 //   [ALTER thread]    AlterScheduler on the ALTER line (isolated core, highest priority)
 //
 // Beside them: the drain thread (not real-time) empties the telemetry ring and the link
-// events, logs them (spdlog), turns new safety trips into fault-log lines and operator events.
+// events, logs them (spdlog), turns new safety trips and link faults into fault records (the
+// report's "faults") with their log lines (the event log, the console's `faults`).
 //
 // The controller runs on whatever CellLinks it is given: a simulated cell (cellsim's shared
 // memory, ptys and lock-step clock) or the hardware (the JR3 PCI card, real ttys, the real
 // clock). The code is the same; only the links differ.
 //
 // Threads: construct, start(), stop(), insert() and reset() from one control thread (the
-// campaign runner or the console's job runner). status()/faults() from any thread.
+// campaign runner or the console's job runner). status(), event_log() and fault_records() from
+// any thread.
+//
+// A fault record's `injected` says whether the fault follows one this controller injected:
+//  - a sensor_fault trip: an injected sensor freeze or saturation was sent since the last
+//    sensor trip it was given to (each injection explains one trip);
+//  - an ALTER-side trip or link fault (alter_abort, alter_near_misses, link_lost, val_estop,
+//    late_reply, ...): an injected VAL fault was sent in this ALTER session (VAL's faults
+//    last one session), or an injected alter-stall window has begun in it;
+//  - the injections themselves: true; every other cause (force limit, operator, envelope,
+//    knowledge base): false, they are the cell's or the operator's own.
 #include <sys/types.h>
 
 #include <array>
@@ -28,6 +39,7 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "io/jr3/data_area.hpp"
@@ -38,6 +50,7 @@
 #include "rt/cell/alter/alter_scheduler.hpp"
 #include "rt/cell/campaign/campaign_plan.hpp"
 #include "rt/cell/campaign/campaign_report.hpp"
+#include "rt/cell/campaign/fault_record.hpp"
 #include "rt/cell/config/learning_profile_file.hpp"
 #include "rt/cell/config/rac_config.hpp"
 #include "rt/cell/controller/alter_motion_port.hpp"
@@ -151,8 +164,11 @@ class CellController {
   /// The newest sample the drain thread has taken from the telemetry ring (any thread; a copy
   /// under a lock, refreshed every drain pass of ~2 ms): the console's `wrench`.
   [[nodiscard]] WrenchSample latest_wrench() const;
-  /// The event log (safety trips and link events), oldest first.
-  [[nodiscard]] std::vector<std::string> faults() const;
+  /// The event log, oldest first: every fault's detail line and the other events (start-up,
+  /// planned faults, link counters, ALTER started/ended). The console's `faults`.
+  [[nodiscard]] std::vector<std::string> event_log() const;
+  /// The faults as records (report.json's "faults"), oldest first.
+  [[nodiscard]] std::vector<FaultRecord> fault_records() const;
   /// Called (on the drain thread) for every new event line: the console's EVENT broadcast.
   void set_event_sink(std::function<void(const std::string&)> sink);
   /// The live view's tap (nullptr: none). Not owned; it must outlive its registration.
@@ -172,7 +188,24 @@ class CellController {
  private:
   void drain_loop();
   void log_event(const std::string& line);
+  /// Logs the record's detail and keeps the record; an unset insertion is the one running
+  /// at the record's time.
+  void record_fault(FaultRecord record);
+  /// A fault that is not a trip or a link event, at the present time on the cell's clock.
+  void record_fault(FaultRecordKind kind, std::string cause, std::string detail,
+                    bool injected = false, std::optional<double> value = std::nullopt);
+  /// The insertion that ran at `time` on the cell's clock (nullopt: none). events_mutex_ held.
+  [[nodiscard]] std::optional<int> insertion_at(rt::Nanos time) const;
+  /// Whether an ALTER-side fault at this point follows an injected one (see above).
+  [[nodiscard]] bool alter_fault_injected() const;
   void log_safety_trips();
+  void log_link_event(const LinkEvent& event);
+  /// An injection sent (`sent`) or refused, as a fault record.
+  void record_injection(const InjectSpec& spec, bool sent, std::string detail);
+  /// The insertion `index` begins or ends now on the cell's clock (for insertion_at).
+  void open_insertion_span(int index);
+  void close_insertion_span();
+  InsertionReport insert_now(const InsertionPlan& plan, int index);
   bool start_alter_session(const InsertionPlan& plan);
   void end_alter_session();
   void before_step(int insertion, int step);
@@ -235,12 +268,24 @@ class CellController {
   std::atomic<bool> drain_stop_{false};
   mutable std::mutex events_mutex_;  // the drain thread and readers (never an RT thread)
   std::vector<std::string> events_;
+  std::vector<FaultRecord> fault_records_;
+  struct InsertionSpan {
+    int index = 0;  // 0: none
+    rt::Nanos start = 0;
+    std::optional<rt::Nanos> end;  // nullopt while it runs
+  };
+  std::array<InsertionSpan, 2> spans_{};  // the last insertion and the one before (events_mutex_)
   std::function<void(const std::string&)> event_sink_;
-  std::mutex trips_mutex_;  // the drain and the control thread log safety trips
+  mutable std::mutex trips_mutex_;  // the drain and the control thread log safety trips
   std::array<std::optional<rt::Nanos>, kSafetyCauseCount> trips_logged_{};
   std::atomic<std::uint64_t> sensor_faults_fired_{0};  // injected sensor faults (control thread)
   std::uint64_t sensor_faults_seen_ = 0;               // of them, attributed to a trip
   std::string last_sensor_fault_;                      // the last one's command
+  // ALTER side (see above): a VAL fault was sent this session; the session's first cycle;
+  // the alter-stall windows planned (first cycle, count), under trips_mutex_.
+  std::atomic<bool> val_fault_sent_in_session_{false};
+  std::atomic<std::uint64_t> session_first_cycle_{1};
+  std::vector<std::pair<std::uint64_t, std::uint64_t>> stall_windows_;
   std::uint64_t telemetry_samples_ = 0;                // drain thread
   mutable std::mutex wrench_mutex_;                    // the drain thread writes, readers copy
   WrenchSample latest_drained_{};

@@ -5,6 +5,7 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "io/jr3/memory_map.hpp"
 #include "rt/core/clock.hpp"
@@ -35,6 +36,9 @@ constexpr std::uint32_t kUntrusted = kSaturated | kStale | kDspError | kSensorFa
 /// The flags in words, most telling first: "stale (count1 stopped) + sensor_fault (latched)"
 /// ("none" for 0). For logs and reports: a trip's value is a flags word, not a count.
 std::string describe_sample_flags(std::uint32_t flags);
+/// The set flags as identifiers, in the same order: {"stale", "count1_stopped",
+/// "sensor_fault_latched"} ({} for 0; an unassigned bit as "unknown_0x..."). For reports.
+std::vector<std::string> sample_flag_words(std::uint32_t flags);
 
 struct WrenchSample {
   std::uint64_t seq = 0;      // sampler cycle number, from 0
