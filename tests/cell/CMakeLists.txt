@@ -22,3 +22,9 @@ rac_add_gtest(rac_test_cell_faults_once
   SOURCES test_faults_safety_causes.cpp test_faults_once.cpp
   LIBS nlohmann_json::nlohmann_json LABELS "integration;fault" TIMEOUT 300)
 add_dependencies(rac_test_cell_faults_once rac cellsim)
+# The report's fault records from a controller on the simulated cell, in-process: an injected
+# and a spurious sensor freeze told apart.
+rac_add_gtest(rac_test_cell_fault_records
+  SOURCES test_fault_records.cpp
+  LIBS rac_cell LABELS "integration;fault;report" TIMEOUT 300)
+add_dependencies(rac_test_cell_fault_records cellsim)

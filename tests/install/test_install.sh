@@ -55,6 +55,8 @@ grep -q '^preempt_rt:' "$scratch/doctor" || fail "rac doctor printed no preempt_
   2>"$scratch/campaign.err" || { cat "$scratch/campaign" "$scratch/campaign.err"; fail "campaign"; }
 cat "$scratch/campaign"
 [[ -f $scratch/out/report.json ]] || fail "no report.json"
+python3 "$src/tests/report/check_reports.py" "$src/docs/report.schema.json" "$scratch/out/report.json" ||
+  fail "the installed campaign's report.json does not check against docs/report.schema.json"
 [[ -f $scratch/out/traces/insertion-001.csv ]] || fail "no trace"
 for tree in "$src" "$build"; do
   if grep -rqF "$tree" "$scratch/campaign" "$scratch/campaign.err" "$scratch/doctor" "$scratch/out"; then

@@ -15,18 +15,39 @@ grep -Eq '^ *2 .* sensor_fault' "$out/table" || fail "insertion 2 did not fail o
 
 "$python" "$src/tests/report/check_reports.py" "$src/docs/report.schema.json" "$out/campaign" ||
   fail "report or traces do not check"
-# The schema rejects what it must: a turnaround of 0 instead of null on the simulated clock.
-"$python" - "$out/campaign/report.json" "$out/bad.json" <<'PY'
+# The saturated channel as the report's fault records give it: the injection, then one
+# sensor_fault trip in insertion 2 with its flags in words, injected.
+"$python" - "$out/campaign/report.json" <<'PY' || fail "the fault records do not say what happened"
 import json, sys
 r = json.load(open(sys.argv[1]))
-assert r["clock"] == "sim" and r["alter"]["turnaround_us"] is None, "sim turnaround is not null"
-r["alter"]["turnaround_us"] = 0.0
-json.dump(r, open(sys.argv[2], "w"))
+sent = [f for f in r["faults"] if f["kind"] == "fault_injected" and f["cause"] == "saturate"]
+trips = [f for f in r["faults"] if f["kind"] == "safety_trip"]
+assert len(sent) == 1 and sent[0]["insertion"] == 2, sent
+assert len(trips) == 1, trips
+t = trips[0]
+assert t["cause"] == "sensor_fault" and t["insertion"] == 2 and t["injected"] is True, t
+assert "saturated" in t["flags"] and "sensor_fault_latched" in t["flags"], t
+assert t["time_s"] >= sent[0]["time_s"] and "safe state" in t["detail"], t
+print("fault record:", json.dumps(t))
 PY
-mkdir -p "$out/bad" && mv "$out/bad.json" "$out/bad/report.json"
-if "$python" "$src/tests/report/check_reports.py" "$src/docs/report.schema.json" "$out/bad" >/dev/null; then
-  fail "the schema accepted a turnaround of 0.0"
-fi
+# The schema rejects what it must: a turnaround of 0 instead of null on the simulated clock;
+# the faults as the event log's lines (schema 1).
+"$python" - "$out/campaign/report.json" "$out" <<'PY'
+import json, os, sys
+r = json.load(open(sys.argv[1]))
+assert r["clock"] == "sim" and r["alter"]["turnaround_us"] is None, "sim turnaround is not null"
+for name, edit in [("turnaround", lambda j: j["alter"].__setitem__("turnaround_us", 0.0)),
+                   ("faults", lambda j: j.__setitem__("faults", [f["detail"] for f in j["faults"]]))]:
+    j = json.loads(json.dumps(r))
+    edit(j)
+    os.makedirs(os.path.join(sys.argv[2], "bad-" + name), exist_ok=True)
+    json.dump(j, open(os.path.join(sys.argv[2], "bad-" + name, "report.json"), "w"))
+PY
+for bad in turnaround faults; do
+  if "$python" "$src/tests/report/check_reports.py" "$src/docs/report.schema.json" "$out/bad-$bad" >/dev/null; then
+    fail "the schema accepted the broken $bad"
+  fi
+done
 
 # The plots: relative paths only, the failure marked, re-plotted from the saved report in SI.
 for gp in "$out"/campaign/plots/*.gp; do
