@@ -7,6 +7,7 @@
 #include "rt/cell/campaign/campaign_plan.hpp"
 #include "rt/cell/campaign/campaign_report.hpp"
 #include "rt/cell/insertion/insertion_procedure.hpp"
+#include "rt/cell/sampler/wrench_sample.hpp"
 #include "tests/support/temp_dir.hpp"
 
 using namespace rac::cell;
@@ -45,6 +46,51 @@ TEST(CampaignReport, JsonHasTheDocumentedShapeWithIntegerCounts) {
   std::ostringstream table;
   print_table(table, r);
   EXPECT_NE(table.str().find("(-0.80, -0.40, 0.00)"), std::string::npos);
+}
+
+TEST(CampaignReport, FaultsAreRecordsWithNullForWhatTheyDoNotHave) {
+  CampaignReport r;
+  r.campaign = "c";
+  r.clock = "sim";
+  r.profile = "rac";
+  r.faults.push_back({FaultRecordKind::kSafetyTrip, 2, 3.5, "sensor_fault", std::nullopt,
+                      sample_flag_words(sample_flag::kStale | sample_flag::kCount1Stopped |
+                                        sample_flag::kSensorFault),
+                      false, "t=3.500 safety sensor_fault ..."});
+  r.faults.push_back({FaultRecordKind::kLinkEvent,
+                      std::nullopt,
+                      4.0,
+                      "late_reply",
+                      17.25,
+                      {},
+                      false,
+                      "t=4.000 link late reply"});
+  const auto j = nlohmann::json::parse(to_json(r));
+  ASSERT_EQ(j["faults"].size(), 2u);
+  const auto& trip = j["faults"][0];
+  EXPECT_EQ(trip["kind"], "safety_trip");
+  EXPECT_EQ(trip["insertion"], 2);
+  EXPECT_EQ(trip["cause"], "sensor_fault");
+  EXPECT_TRUE(trip["value"].is_null());
+  EXPECT_EQ(trip["flags"], nlohmann::json({"stale", "count1_stopped", "sensor_fault_latched"}));
+  EXPECT_EQ(trip["injected"], false);
+  const auto& link = j["faults"][1];
+  EXPECT_TRUE(link["insertion"].is_null());
+  EXPECT_DOUBLE_EQ(link["value"].get<double>(), 17.25);
+  EXPECT_TRUE(link["flags"].empty());
+  EXPECT_EQ(j["schema_version"], kReportSchemaVersion);
+}
+
+TEST(SampleFlagWords, NameEachSetBitInTheOrderTheTextDoesAndKeepUnknownBits) {
+  using namespace sample_flag;
+  EXPECT_TRUE(sample_flag_words(0).empty());
+  EXPECT_EQ(sample_flag_words(kSaturated | kSensorFault | kNewData),
+            (std::vector<std::string>{"saturated", "new_data", "sensor_fault_latched"}));
+  EXPECT_EQ(describe_sample_flags(kSaturated | kSensorFault | kNewData),
+            "saturated + new_data + sensor_fault (latched)");
+  EXPECT_EQ(describe_sample_flags(kStale | kCount1Stopped | kCountXStopped | kSensorFault),
+            "stale (count1 stopped, count_x stopped) + sensor_fault (latched)");
+  EXPECT_EQ(sample_flag_words(1u << 20), (std::vector<std::string>{"unknown_0x100000"}));
 }
 
 TEST(CampaignReport, AtomicWriteReplacesTheWholeFileAndLeavesNoTemporary) {
