@@ -291,14 +291,21 @@ std::optional<int> CellController::insertion_at(rt::Nanos time) const {
 }
 
 bool CellController::alter_fault_injected() const {
-  if (val_fault_sent_in_session_.load()) return true;
   const std::uint64_t answered = alter_->cycles_answered();
   const std::uint64_t first = session_first_cycle_.load();
+  const std::uint64_t val_fault = val_fault_cycle_.load();
+  if (val_fault != 0 && val_fault <= answered + 1) return true;
   std::lock_guard lock(trips_mutex_);
   for (const auto& [start, count] : stall_windows_) {
     if (start <= answered + 1 && start + count > first) return true;
   }
   return false;
+}
+
+void CellController::note_val_fault(std::uint64_t cycle) {
+  // Only the control thread writes it: the earliest cycle wins.
+  const std::uint64_t known = val_fault_cycle_.load();
+  if (known == 0 || cycle < known) val_fault_cycle_.store(cycle);
 }
 
 void CellController::log_link_event(const LinkEvent& e) {
@@ -389,7 +396,7 @@ bool CellController::start_alter_session(const InsertionPlan& plan) {
     if (!r.ok) throw CampaignError(std::string("cellsim refused ") + place + ": " + r.error);
   }
   // A new session: VAL's faults of the last one are gone (forget_session_val_faults).
-  val_fault_sent_in_session_.store(false);
+  val_fault_cycle_.store(0);
   session_first_cycle_.store(alter_->cycles_answered() + 1);
   const auto r = supervisor("EXECUTE ALTER");
   if (!r.ok) {
@@ -506,7 +513,7 @@ void CellController::plan_val_faults() {
     record_injection(
         spec, r.ok,
         "inject " + spec.text + " as VAL fault " + val + (r.ok ? "" : " refused: " + r.error));
-    if (r.ok) val_fault_sent_in_session_.store(true);
+    if (r.ok) note_val_fault(*spec.cycle);
     session_val_faults_.push_back({spec, r.ok ? planned_cycle(r) : 0});
   }
 }
@@ -574,7 +581,7 @@ void CellController::fire_fault(const InjectSpec& spec) {
   }
   const auto r = supervisor_outside_lockstep(command);
   if (!val.empty()) session_val_faults_.push_back({spec, r.ok ? planned_cycle(r) : 0});
-  if (!val.empty() && r.ok) val_fault_sent_in_session_.store(true);
+  if (!val.empty() && r.ok) note_val_fault(alter_->cycles_answered() + 1);  // "@+1"
   record_injection(spec, r.ok,
                    "inject " + spec.text + " as " +
                        (val.empty() ? "sensor fault " + command : "VAL fault " + val) +

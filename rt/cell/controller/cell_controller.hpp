@@ -24,8 +24,8 @@
 //  - a sensor_fault trip: an injected sensor freeze or saturation was sent since the last
 //    sensor trip it was given to (each injection explains one trip);
 //  - an ALTER-side trip or link fault (alter_abort, alter_near_misses, link_lost, val_estop,
-//    late_reply, ...): an injected VAL fault was sent in this ALTER session (VAL's faults
-//    last one session), or an injected alter-stall window has begun in it;
+//    late_reply, ...): an injected VAL fault sent in this ALTER session (VAL's faults last
+//    one session) has reached its cycle, or an injected alter-stall window has begun in it;
 //  - the injections themselves: true; every other cause (force limit, operator, envelope,
 //    knowledge base): false, they are the cell's or the operator's own.
 #include <sys/types.h>
@@ -198,6 +198,8 @@ class CellController {
   [[nodiscard]] std::optional<int> insertion_at(rt::Nanos time) const;
   /// Whether an ALTER-side fault at this point follows an injected one (see above).
   [[nodiscard]] bool alter_fault_injected() const;
+  /// An injected VAL fault acting on campaign cycle `cycle` was sent this session.
+  void note_val_fault(std::uint64_t cycle);
   void log_safety_trips();
   void log_link_event(const LinkEvent& event);
   /// An injection sent (`sent`) or refused, as a fault record.
@@ -281,9 +283,10 @@ class CellController {
   std::atomic<std::uint64_t> sensor_faults_fired_{0};  // injected sensor faults (control thread)
   std::uint64_t sensor_faults_seen_ = 0;               // of them, attributed to a trip
   std::string last_sensor_fault_;                      // the last one's command
-  // ALTER side (see above): a VAL fault was sent this session; the session's first cycle;
-  // the alter-stall windows planned (first cycle, count), under trips_mutex_.
-  std::atomic<bool> val_fault_sent_in_session_{false};
+  // ALTER side (see above): the first campaign cycle an injected VAL fault sent this session
+  // acts on (0: none); the session's first cycle; the alter-stall windows planned (first
+  // cycle, count), under trips_mutex_.
+  std::atomic<std::uint64_t> val_fault_cycle_{0};
   std::atomic<std::uint64_t> session_first_cycle_{1};
   std::vector<std::pair<std::uint64_t, std::uint64_t>> stall_windows_;
   std::uint64_t telemetry_samples_ = 0;                // drain thread
