@@ -34,13 +34,15 @@ nlohmann::json report(const rac::test::TempDir& d) {
   return nlohmann::json::parse(in);
 }
 
-const std::set<std::string> kResults{"ok", "force_limit", "oscillation", "timeout", "alter_abort", "sensor_fault", "stopped"};
+const std::set<std::string> kResults{"ok",          "force_limit",  "oscillation", "timeout",
+                                     "alter_abort", "sensor_fault", "stopped"};
 
 }  // namespace
 
 TEST(CampaignEndToEnd, OneInsertionRunsThroughTheThreeLoopsAndReports) {
   rac::test::TempDir d;
-  const RacRun r = run_rac("campaign circular-chamfered --insertions 1 --profile rac --out " + d.path().string());
+  const RacRun r = run_rac("campaign circular-chamfered --insertions 1 --profile rac --out " +
+                           d.path().string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto j = report(d);
   EXPECT_EQ(j["clock"], "sim");
@@ -50,6 +52,14 @@ TEST(CampaignEndToEnd, OneInsertionRunsThroughTheThreeLoopsAndReports) {
   EXPECT_TRUE(kResults.count(ins["result"].get<std::string>())) << ins["result"];
   EXPECT_TRUE(ins["total_motions"].is_number_integer());
   EXPECT_GT(ins["total_motions"].get<int>(), 10);  // it descended at least to the part
+  // The settle distribution (issue #12): one read per motion and the bias read, all ended
+  // early by the adaptive settle (rac.toml), none later than the fixed settle bound.
+  ASSERT_TRUE(ins.contains("settle")) << ins.dump();
+  const auto& settle = ins["settle"];
+  EXPECT_EQ(settle["reads"].get<int>(), ins["total_motions"].get<int>() + 1) << settle.dump();
+  EXPECT_EQ(settle["adaptive"].get<int>(), settle["reads"].get<int>()) << settle.dump();
+  EXPECT_GE(settle["min_ms"].get<double>(), 100.0) << "a read before a whole 100 ms span";
+  EXPECT_LE(settle["max_ms"].get<double>(), 532.0) << "beyond settle + window";
   EXPECT_GT(j["alter"]["cycles"].get<int>(), 100);
   EXPECT_EQ(j["alter"]["aborts"].get<int>(), 0);
   EXPECT_GT(j["sampler"]["samples"].get<int>(), 1000);
@@ -59,7 +69,8 @@ TEST(CampaignEndToEnd, OneInsertionRunsThroughTheThreeLoopsAndReports) {
 
 TEST(CampaignEndToEnd, ABadFaultSpecIsRejectedBeforeAnythingStarts) {
   rac::test::TempDir d;
-  const RacRun r = run_rac("campaign circular-chamfered --inject warp@cycle=3 --out " + d.path().string());
+  const RacRun r =
+      run_rac("campaign circular-chamfered --inject warp@cycle=3 --out " + d.path().string());
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("unknown fault kind 'warp'"), std::string::npos) << r.output;
   EXPECT_FALSE(std::filesystem::exists(d / "report.json"));

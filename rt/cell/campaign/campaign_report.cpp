@@ -73,6 +73,13 @@ nlohmann::json insertion_json(const InsertionReport& r) {
                       {"kb_size", r.kb_size},
                       {"comment", r.comment}};
   if (!r.envelope.empty()) j["envelope"] = r.envelope;
+  if (r.settle) {
+    const SettleFigures& s = *r.settle;
+    j["settle"] = {{"reads", s.reads},       {"min_ms", s.min_ms}, {"p10_ms", s.p10_ms},
+                   {"p50_ms", s.p50_ms},     {"p90_ms", s.p90_ms}, {"max_ms", s.max_ms},
+                   {"adaptive", s.adaptive}, {"fixed", s.fixed},   {"timeout", s.timeout},
+                   {"shaved", s.shaved}};
+  }
   return j;
 }
 

@@ -15,6 +15,7 @@
 #include "rt/cell/campaign/display_units.hpp"
 #include "rt/cell/campaign/fault_record.hpp"
 #include "rt/cell/campaign/run_identity.hpp"
+#include "rt/cell/sampler/steady_state_capture.hpp"
 #include "rt/core/latency_histogram.hpp"
 
 namespace rac::cell {
@@ -57,7 +58,8 @@ struct InsertionReport {
   double max_force_lb = 0;
   double mean_force_lb = 0;
   double depth_mm = 0;
-  int kb_size = 0;  // knowledge base size after the insertion
+  int kb_size = 0;                      // knowledge base size after the insertion
+  std::optional<SettleFigures> settle;  // the waits after its moves (none: no move was read)
   std::string comment;
   std::vector<StepTrace> steps;
 };

@@ -679,8 +679,9 @@ InsertionReport CellController::insert_now(const InsertionPlan& plan, int index)
   InsertionReport report = run_insertion(ctx, plan, index);  // not const: returned by move
   if (const auto breach = motion_port_->take_breach()) log_envelope_breach(*breach, report);
   log_safety_trips();  // the trip that ended it is in the log before the report is filled
-  if (auto settle = sensor_port_->take_settle_summary(); !settle.empty()) {
-    log_event("insertion " + std::to_string(index) + " " + settle);
+  if (const SettleFigures settle = sensor_port_->take_settle(); settle.reads > 0) {
+    report.settle = settle;
+    log_event("insertion " + std::to_string(index) + " " + describe(settle));
   }
   end_alter_session();
   discard_unsent_motion();

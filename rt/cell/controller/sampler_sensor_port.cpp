@@ -1,7 +1,6 @@
 #include "rt/cell/controller/sampler_sensor_port.hpp"
 
 #include <algorithm>
-#include <cstdio>
 
 namespace rac::cell {
 namespace {
@@ -52,23 +51,28 @@ std::optional<SteadyReading> SamplerSensorPort::read_steady() {
   return r;
 }
 
-std::string SamplerSensorPort::take_settle_summary() {
-  if (settles_.empty()) return "";
+SettleFigures SamplerSensorPort::take_settle() {
+  SettleFigures f;
+  if (settles_.empty()) return f;
   std::sort(settles_.begin(), settles_.end());
   const auto at = [&](double q) {
     return rt::to_millis(
         settles_[static_cast<std::size_t>(q * static_cast<double>(settles_.size() - 1))]);
   };
-  char buf[200];
-  std::snprintf(buf, sizeof buf,
-                "settle: n=%zu min=%.1f p10=%.1f p50=%.1f p90=%.1f max=%.1f ms; adaptive=%d "
-                "settled=%d timeout=%d shaved=%d",
-                settles_.size(), at(0), at(0.1), at(0.5), at(0.9), at(1), ends_[1], ends_[0],
-                ends_[2], shaved_);
+  f.reads = static_cast<int>(settles_.size());
+  f.min_ms = at(0);
+  f.p10_ms = at(0.1);
+  f.p50_ms = at(0.5);
+  f.p90_ms = at(0.9);
+  f.max_ms = at(1);
+  f.fixed = ends_[static_cast<int>(SpatialPattern::End::kSettled)];
+  f.adaptive = ends_[static_cast<int>(SpatialPattern::End::kAdaptive)];
+  f.timeout = ends_[static_cast<int>(SpatialPattern::End::kTimeout)];
+  f.shaved = shaved_;
   settles_.clear();
   ends_[0] = ends_[1] = ends_[2] = 0;
   shaved_ = 0;
-  return buf;
+  return f;
 }
 
 }  // namespace rac::cell

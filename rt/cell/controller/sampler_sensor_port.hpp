@@ -26,10 +26,9 @@ class SamplerSensorPort final : public SensorPort {
   std::optional<SteadyReading> read_steady() override;
   /// The pattern of the last read_steady(), with its timing (for reports).
   [[nodiscard]] const SpatialPattern& last_pattern() const noexcept { return last_; }
-  /// The settle times (each read_steady's wait) since the last call, as one line:
-  /// "settle: n=45 min=.. p10=.. p50=.. p90=.. max=.. ms; adaptive=40 settled=5 timeout=0
-  /// shaved=12", then forgets them ("" when there were none).
-  std::string take_settle_summary();
+  /// The settle times (each read_steady's wait) since the last call, then forgets them
+  /// (reads = 0 when there were none).
+  SettleFigures take_settle();
 
  private:
   Sampler& sampler_;

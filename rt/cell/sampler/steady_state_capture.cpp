@@ -1,6 +1,7 @@
 #include "rt/cell/sampler/steady_state_capture.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 namespace rac::cell {
 namespace {
@@ -9,6 +10,16 @@ const CaptureConfig& validated(const CaptureConfig& c) {
   return c;
 }
 }  // namespace
+
+std::string describe(const SettleFigures& f) {
+  char buf[200];
+  std::snprintf(buf, sizeof buf,
+                "settle: n=%d min=%.1f p10=%.1f p50=%.1f p90=%.1f max=%.1f ms; adaptive=%d "
+                "settled=%d timeout=%d shaved=%d",
+                f.reads, f.min_ms, f.p10_ms, f.p50_ms, f.p90_ms, f.max_ms, f.adaptive, f.fixed,
+                f.timeout, f.shaved);
+  return buf;
+}
 
 SteadyStateCapture::SteadyStateCapture(Sampler& sampler, rt::Clock& clock,
                                        const CaptureConfig& config)

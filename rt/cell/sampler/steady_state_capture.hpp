@@ -21,6 +21,7 @@
 // Threads: one non-RT thread (the NNC worker) calls capture(); it blocks (sleeps on the clock)
 // and allocates nothing after construction. One capture per sampler at a time.
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "rt/cell/sampler/sampler.hpp"
@@ -49,6 +50,21 @@ struct SpatialPattern {
   bool steady = false;
   End end = End::kTimeout;
 };
+
+/// How long the reads of one insertion waited after their moves (issue #12's settle
+/// distribution): percentiles of SpatialPattern::waited, and how each read ended.
+struct SettleFigures {
+  int reads = 0;
+  double min_ms = 0, p10_ms = 0, p50_ms = 0, p90_ms = 0, max_ms = 0;
+  int adaptive = 0;  // ended early, steady (End::kAdaptive)
+  int fixed = 0;     // waited the fixed settle (End::kSettled)
+  int timeout = 0;   // never steady within max_wait (End::kTimeout)
+  int shaved = 0;    // shortened to meet the next ALTER request
+};
+
+/// "settle: n=45 min=.. p10=.. p50=.. p90=.. max=.. ms; adaptive=40 settled=5 timeout=0
+/// shaved=12" (the log's line).
+std::string describe(const SettleFigures& f);
 
 class SteadyStateCapture {
  public:
