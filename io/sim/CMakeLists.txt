@@ -2,7 +2,6 @@
 # errors, the JR3's sensor physics) and the `cellsim` process that composes them with the
 # simulated VAL II controller (io/val) and the JR3 DSP emulation (io/jr3).
 add_library(rac_sim STATIC
-  config_error.cpp
   section.cpp
   parts.cpp
   contact_model.cpp
@@ -17,7 +16,7 @@ target_compile_definitions(rac_sim PRIVATE RAC_SOURCE_CONFIG_DIR="${PROJECT_SOUR
 # Only the build tree's executables may fall back to the source tree's config (cli/install_paths.hpp).
 set_property(SOURCE parts.cpp APPEND PROPERTY COMPILE_DEFINITIONS
              RAC_BUILD_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
-target_link_libraries(rac_sim PUBLIC rac_rt_core rac_valsim rac_io_jr3 Eigen3::Eigen
+target_link_libraries(rac_sim PUBLIC rac_rt_core rac_config rac_valsim rac_io_jr3 Eigen3::Eigen
                       tomlplusplus::tomlplusplus
                       PRIVATE rac_warnings)
 

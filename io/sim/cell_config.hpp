@@ -1,6 +1,7 @@
 #pragma once
 // The simulated cell's physics settings: config/cell/cell.toml (optional; every key optional,
-// the defaults below are BRIEF's). Unknown keys and bad values are errors naming the key.
+// the defaults below are BRIEF's). Unknown keys, wrong types and bad values are errors naming
+// the file and the key.
 //   [support] linear_lb_per_mm (15), angular_lbin_per_deg (30), compliance_centre_mm (0: at
 //             the tip; the height above it where the linear spring acts)
 //   [arm]     errors (true), systematic_leak (false), leak_sign (1), backlash_mm (0.05),
@@ -41,10 +42,10 @@ struct CellConfig {
   TeachConfig teach;
 };
 
-/// Parses cell.toml text. @throw ConfigError
-CellConfig parse_cell_config(std::string_view text, const std::string& source);
-/// <config_dir>/cell/cell.toml, or the defaults when that file does not exist.
-/// @throw ConfigError when it exists but is wrong.
+/// <config_dir>/cell/cell.toml through the strict reader (rt/core/config/toml_reader.hpp), or
+/// the defaults when nothing of that name exists.
+/// @throw ConfigError naming the file, the dotted key, what was expected and the value found
+///        when it exists but is wrong (not a regular file, syntax, unknown key, bad value).
 CellConfig load_cell_config(const std::filesystem::path& config_dir);
 
 }  // namespace rac::sim

@@ -1,13 +1,8 @@
 #include "io/sim/parts.hpp"
 
-#include <fstream>
-#include <sstream>
-
 #include "cli/install_paths.hpp"
 
 namespace rac::sim {
-namespace cd = config_detail;
-
 Section PartsConfig::peg_section() const noexcept {
   return Section(section, 0.5 * peg_size_mm, corner_radius_mm);
 }
@@ -21,64 +16,52 @@ Section PartsConfig::hole_section() const noexcept {
 
 namespace {
 
-SectionKind parse_section(const std::string& value, const std::string& source) {
+SectionKind parse_section(config::TomlReader& peg) {
+  std::string value = "circular";
+  peg.text("section", value);
   if (value == "circular") return SectionKind::kCircular;
   if (value == "square") return SectionKind::kSquare;
   if (value == "radiused-square") return SectionKind::kRadiusedSquare;
-  throw ConfigError(source + ": [peg] section = \"" + value +
-                    "\": expected \"circular\", \"square\" or \"radiused-square\"");
+  peg.fail("section",
+           "must be \"circular\", \"square\" or \"radiused-square\", got \"" + value + "\"");
 }
 
-void check_consistency(const PartsConfig& p, const std::string& source) {
+void check_consistency(const PartsConfig& p, const config::TomlReader& peg,
+                       const config::TomlReader& hole) {
   if (p.section == SectionKind::kRadiusedSquare && p.corner_radius_mm > 0.5 * p.peg_size_mm) {
-    throw ConfigError(source + ": [peg] corner_radius_mm exceeds half the peg's side");
+    peg.fail("corner_radius_mm", "exceeds half the peg's side");
   }
   const double opening = p.peg_size_mm + p.clearance_mm + 2.0 * p.chamfer_width_mm;
   if (opening * (p.section == SectionKind::kCircular ? 1.0 : 1.4142) >= p.block_size_mm) {
-    throw ConfigError(source + ": [hole] block_size_mm too small for the hole and its chamfer");
+    hole.fail("block_size_mm", "too small for the hole and its chamfer");
   }
   if (p.chamfer_width_mm >= p.hole_depth_mm) {
-    throw ConfigError(source + ": [hole] chamfer_width_mm must be less than depth_mm");
+    hole.fail("chamfer_width_mm", "must be less than depth_mm");
   }
 }
 
 }  // namespace
 
-PartsConfig parse_parts(std::string_view text, const std::string& source, const std::string& name) {
-  const toml::table root = cd::parse_text(text, source);
-  cd::check_keys(root, {"peg", "hole", "contact"}, source, "");
-  const auto& peg = cd::section(root, "peg", source);
-  const auto& hole = cd::section(root, "hole", source);
-  const auto& contact = cd::section(root, "contact", source);
-  cd::check_keys(peg, {"section", "size_mm", "length_mm", "corner_radius_mm"}, source, "peg");
-  cd::check_keys(hole, {"clearance_mm", "chamfer_width_mm", "depth_mm", "block_size_mm"}, source,
-                 "hole");
-  cd::check_keys(contact, {"friction"}, source, "contact");
-
-  PartsConfig p;
-  p.name = name;
-  p.section = parse_section(cd::text(peg, "section", "circular", source, "peg"), source);
-  p.peg_size_mm = cd::number(peg, "size_mm", p.peg_size_mm, 1.0, 200.0, source, "peg");
-  p.peg_length_mm = cd::number(peg, "length_mm", p.peg_length_mm, 1.0, 500.0, source, "peg");
-  p.corner_radius_mm =
-      cd::number(peg, "corner_radius_mm", p.corner_radius_mm, 0.1, 100.0, source, "peg");
-  p.clearance_mm = cd::number(hole, "clearance_mm", p.clearance_mm, 0.0, 5.0, source, "hole");
-  p.chamfer_width_mm =
-      cd::number(hole, "chamfer_width_mm", p.chamfer_width_mm, 0.0, 50.0, source, "hole");
-  p.hole_depth_mm = cd::number(hole, "depth_mm", p.hole_depth_mm, 1.0, 500.0, source, "hole");
-  p.block_size_mm =
-      cd::number(hole, "block_size_mm", p.block_size_mm, 10.0, 2000.0, source, "hole");
-  p.friction = cd::number(contact, "friction", p.friction, 0.0, 5.0, source, "contact");
-  check_consistency(p, source);
-  return p;
-}
-
 PartsConfig load_parts_file(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path.string() + ": cannot open parts file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_parts(text.str(), path.string(), path.stem().string());
+  const toml::table root = config::parse_toml_file(path);
+  config::TomlReader file(path, root);
+  config::TomlReader peg = file.table("peg");
+  config::TomlReader hole = file.table("hole");
+  config::TomlReader contact = file.table("contact");
+  PartsConfig p;
+  p.name = path.stem().string();
+  p.section = parse_section(peg);
+  peg.number("size_mm", p.peg_size_mm, 1.0, 200.0);
+  peg.number("length_mm", p.peg_length_mm, 1.0, 500.0);
+  peg.number("corner_radius_mm", p.corner_radius_mm, 0.1, 100.0);
+  hole.number("clearance_mm", p.clearance_mm, 0.0, 5.0);
+  hole.number("chamfer_width_mm", p.chamfer_width_mm, 0.0, 50.0);
+  hole.number("depth_mm", p.hole_depth_mm, 1.0, 500.0);
+  hole.number("block_size_mm", p.block_size_mm, 10.0, 2000.0);
+  contact.number("friction", p.friction, 0.0, 5.0);
+  for (const config::TomlReader* r : {&file, &peg, &hole, &contact}) r->reject_unknown_keys();
+  check_consistency(p, peg, hole);
+  return p;
 }
 
 std::filesystem::path find_config_dir(const std::filesystem::path& requested) {
@@ -106,11 +89,7 @@ PartsConfig load_parts(const std::filesystem::path& config_dir, const std::strin
       !name.empty() &&
       name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789-") == std::string::npos;
   if (!bare) throw ConfigError("parts name \"" + name + "\": expected [a-z0-9-]+");
-  const auto path = config_dir / "cell" / (name + ".toml");
-  if (!std::filesystem::exists(path)) {
-    throw ConfigError("parts \"" + name + "\": no file " + path.string());
-  }
-  return load_parts_file(path);
+  return load_parts_file(config_dir / "cell" / (name + ".toml"));
 }
 
 }  // namespace rac::sim

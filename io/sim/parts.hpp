@@ -9,7 +9,9 @@
 // at height z in [-w, 0] the opening is the hole section grown by (w + z), so the chamfer is
 // w wide measured horizontally and w deep. Chamferless parts have w = 0.
 //
-// File format (every key optional, BRIEF's default when absent; unknown keys are errors):
+// File format (every key optional, BRIEF's default when absent; unknown keys, wrong types and
+// values out of range are errors naming the file and the key, e.g.
+// "cell/x.toml: peg.size_mm: must be a number, got string \"25\""):
 //   [peg]     section = "circular" | "square" | "radiused-square"
 //             size_mm (diameter or side, 25), length_mm (15), corner_radius_mm (12.5)
 //   [hole]    clearance_mm (diametral, 0.1), chamfer_width_mm (4; 0 = chamferless),
@@ -41,10 +43,9 @@ struct PartsConfig {
   [[nodiscard]] bool chamfered() const noexcept { return chamfer_width_mm > 0.0; }
 };
 
-/// Parses a parts file's text; `source` names it in errors. @throw ConfigError
-PartsConfig parse_parts(std::string_view text, const std::string& source, const std::string& name);
-
-/// Reads `path`. @throw ConfigError (missing file, syntax, unknown key, bad value)
+/// Reads `path` through the strict reader (rt/core/config/toml_reader.hpp).
+/// @throw ConfigError naming the file and, for a bad value, the dotted key, what was expected
+///        and the value found (missing or not a regular file, syntax, unknown key, bad value)
 PartsConfig load_parts_file(const std::filesystem::path& path);
 
 /// The configuration directory: `requested` when given, else ./config when it holds cell/,

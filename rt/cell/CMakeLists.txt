@@ -12,7 +12,6 @@ add_library(rac_cell STATIC
   campaign/trace_csv.cpp
   config/learning_profile_file.cpp
   config/rac_config.cpp
-  config/toml_reader.cpp
   controller/alter_motion_port.cpp
   controller/cell_controller.cpp
   controller/sampler_sensor_port.cpp
@@ -28,7 +27,7 @@ add_library(rac_cell STATIC
   safety/safety.cpp
 )
 target_include_directories(rac_cell PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(rac_cell PUBLIC rac_rt_core rac_io tomlplusplus::tomlplusplus
+target_link_libraries(rac_cell PUBLIC rac_rt_core rac_io rac_config
                                       nlohmann_json::nlohmann_json spdlog::spdlog PRIVATE rac_warnings)
 if(TARGET rac_nnc)
   target_link_libraries(rac_cell PUBLIC rac_nnc)

@@ -16,3 +16,10 @@ add_library(rac_rt_core STATIC
 target_include_directories(rac_rt_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
                                   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/rac>)
 target_link_libraries(rac_rt_core PUBLIC rac_moodycamel Threads::Threads rt PRIVATE rac_warnings)
+
+# rac_config: the one strict reader every config file goes through (rac.toml, learning
+# profiles, campaigns, and the simulated cell's parts and cell.toml files). Below both rt/cell
+# and io/sim so that both can use it; its own target so the real-time core does not link toml++.
+add_library(rac_config STATIC config/toml_reader.cpp)
+target_include_directories(rac_config PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(rac_config PUBLIC tomlplusplus::tomlplusplus PRIVATE rac_warnings)

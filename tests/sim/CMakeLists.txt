@@ -1,7 +1,7 @@
 # Tests of the simulated cell (io/sim).
 rac_add_gtest(rac_test_sim
   SOURCES test_contact_model.cpp test_contact_analytic.cpp test_puma_motion.cpp test_sensor_physics.cpp
-          test_simulated_cell.cpp test_dsp_fault_injector.cpp
+          test_simulated_cell.cpp test_dsp_fault_injector.cpp test_sim_config.cpp
   LIBS rac_sim LABELS unit)
 rac_add_gtest(rac_test_sim_teach
   SOURCES test_teach.cpp

@@ -114,7 +114,40 @@ TEST(CellsimProbe, BadInputIsNamed) {
   std::fclose(f);
   out = run("probe --parts bad --pose 0,0,0,0,0,0 --config-dir " + dir.path().string());
   EXPECT_EQ(out.status, 2);
-  EXPECT_NE(out.text.find("[peg] section = \"hexagon\""), std::string::npos) << out.text;
+  EXPECT_NE(out.text.find("bad.toml: peg.section: must be \"circular\", \"square\" or "
+                          "\"radiused-square\", got \"hexagon\""),
+            std::string::npos)
+      << out.text;
+}
+
+// The simulator's files go through the product's strict reader (issue #14 item 7): a wrong type
+// is refused naming the file, the dotted key, the type expected and the value found, never
+// read as a default.
+TEST(CellsimProbe, AWrongTypedKeyInASimulatorFileIsRefusedNamingFileKeyTypeAndValue) {
+  rac::test::TempDir dir;
+  std::filesystem::create_directories(dir / "cell");
+  const auto write = [&dir](const std::string& name, const char* text) {
+    std::FILE* f = std::fopen((dir / "cell" / name).c_str(), "w");
+    std::fputs(text, f);
+    std::fclose(f);
+  };
+  const std::string probe =
+      "probe --parts odd --pose 0,0,0,0,0,0 --config-dir " + dir.path().string();
+  write("odd.toml", "[peg]\nsize_mm = \"25\"\n");
+  auto out = run(probe);
+  EXPECT_EQ(out.status, 2);
+  EXPECT_NE(out.text.find((dir / "cell" / "odd.toml").string() +
+                          ": peg.size_mm: must be a number, got string \"25\""),
+            std::string::npos)
+      << out.text;
+  write("odd.toml", "[peg]\nsection = \"circular\"\n");
+  write("cell.toml", "[sensor]\nquantise = 1\n");
+  out = run(probe);
+  EXPECT_EQ(out.status, 2);
+  EXPECT_NE(out.text.find((dir / "cell" / "cell.toml").string() +
+                          ": sensor.quantise: must be true or false, got integer 1"),
+            std::string::npos)
+      << out.text;
 }
 
 // A running cellsim: started with pipes, announced links parsed, stopped by closing stdin.

@@ -1,4 +1,4 @@
-#include "rt/cell/config/toml_reader.hpp"
+#include "rt/core/config/toml_reader.hpp"
 
 #include <unistd.h>
 
@@ -8,7 +8,7 @@
 #include <memory>
 #include <sstream>
 
-namespace rac::cell {
+namespace rac::config {
 namespace {
 std::string show(double v) {
   std::ostringstream s;
@@ -138,4 +138,4 @@ void TomlReader::reject_unknown_keys() const {
   }
 }
 
-}  // namespace rac::cell
+}  // namespace rac::config
