@@ -3,6 +3,7 @@
 #include <array>
 
 #include "io/val/val_error.hpp"
+#include "rt/core/process_liveness.hpp"
 
 namespace rac::val {
 namespace {
@@ -59,22 +60,30 @@ SupervisorReply SupervisorTerminal::execute(std::string_view command, rt::Nanos 
   const auto* bytes = reinterpret_cast<const std::uint8_t*>(out.data());
   const IoResult w = line_.write_all({bytes, out.size()}, timeout);
   if (w.status != IoStatus::kOk) {
+    throw_if_peer_gone(command, w.status == IoStatus::kClosed);
     throw SupervisorError("supervisor " + line_.name() + ": cannot send '" + std::string(command) +
                           "': line " + (w.status == IoStatus::kClosed ? "broken" : "write failed"));
   }
   std::string received;
-  const rt::Nanos deadline = rt::real_clock().now() + timeout;
+  const rt::Nanos sent = rt::real_clock().now();
+  rt::Nanos deadline = sent + timeout;
+  bool told = false;
   std::array<std::uint8_t, 256> buf{};
   while (!ends_with_prompt(received)) {
     const rt::Nanos left = deadline - rt::real_clock().now();
     const IoResult r = left > 0 ? line_.read_some(buf, left) : IoResult{IoStatus::kTimeout, 0, 0};
     if (r.status == IoStatus::kOk) {
       received.append(reinterpret_cast<const char*>(buf.data()), r.bytes);
+    } else if (r.status == IoStatus::kTimeout &&
+               keep_waiting(command, rt::real_clock().now() - sent, told)) {
+      told = true;
+      deadline = rt::real_clock().now() + timeout;  // ask the process again after as long
     } else if (r.status == IoStatus::kTimeout) {
       throw SupervisorError("supervisor " + line_.name() + ": no prompt within " +
                             std::to_string(rt::to_millis(timeout)) + " ms after '" +
                             std::string(command) + "' (received: '" + received + "')");
     } else {
+      throw_if_peer_gone(command, true);
       throw SupervisorError("supervisor " + line_.name() +
                             ": line broken while waiting for the reply to '" +
                             std::string(command) + "'");
@@ -94,6 +103,29 @@ SupervisorReply SupervisorTerminal::execute(std::string_view command, rt::Nanos 
     reply.lines.push_back(lines[i]);
   }
   return reply;
+}
+
+bool SupervisorTerminal::keep_waiting(std::string_view command, rt::Nanos waited, bool told) {
+  if (peer_.pid <= 0) return false;
+  throw_if_peer_gone(command, false);
+  if (!peer_.wait_while_alive) return false;
+  if (!told && peer_.on_wait) {
+    peer_.on_wait("supervisor " + line_.name() + ": no reply to '" + std::string(command) +
+                  "' within " + std::to_string(waited / rt::kNanosPerMilli) + " ms; " + peer_.name +
+                  " is alive: waiting for it (the simulated clock does not time out a live peer)");
+  }
+  return true;
+}
+
+void SupervisorTerminal::throw_if_peer_gone(std::string_view command, bool line_broke) const {
+  if (peer_.pid <= 0) return;
+  // A closed line is the first sign of a dying process: its files close before it ends.
+  constexpr rt::Nanos kDying = rt::kNanosPerSecond;
+  const rt::ProcessFate fate =
+      line_broke ? rt::await_process_end(peer_.pid, kDying) : rt::process_fate(peer_.pid);
+  if (fate.alive) return;
+  throw PeerGoneError("supervisor " + line_.name() + ": " + peer_.name + " " + fate.how +
+                      " while the host waited for the reply to '" + std::string(command) + "'");
 }
 
 }  // namespace rac::val

@@ -31,6 +31,13 @@ class SupervisorError : public ValError {
   using ValError::ValError;
 };
 
+/// The process at the other end of the supervisor line is gone (the simulated cell exited or
+/// was killed): told apart from a line that is only slow by asking the process itself.
+class PeerGoneError : public SupervisorError {
+ public:
+  using SupervisorError::SupervisorError;
+};
+
 /// A bad fault-injection specification or simulator option.
 class ConfigError : public ValError {
  public:

@@ -12,6 +12,7 @@ add_library(rac_rt_core STATIC
   thread_placement.cpp
   shared_memory.cpp
   sim_clock.cpp
+  process_liveness.cpp
 )
 target_include_directories(rac_rt_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
                                   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/rac>)

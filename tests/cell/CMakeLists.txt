@@ -22,3 +22,9 @@ rac_add_gtest(rac_test_cell_faults_once
   SOURCES test_faults_safety_causes.cpp test_faults_once.cpp
   LIBS nlohmann_json::nlohmann_json LABELS "integration;fault" TIMEOUT 300)
 add_dependencies(rac_test_cell_faults_once rac cellsim)
+# The simulated clock's waits on the simulator: slow (SIGSTOP) is waited for, dead (SIGKILL)
+# is named at once (issue #14); the controller and a real cellsim in the test's process.
+rac_add_gtest(rac_test_cell_liveness
+  SOURCES test_simulator_liveness.cpp
+  LIBS rac_cell LABELS "integration;fault" TIMEOUT 300)
+add_dependencies(rac_test_cell_liveness cellsim)

@@ -1,5 +1,6 @@
 // The supervisor terminal against the simulated VAL II monitor over a real pty pair.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <thread>
@@ -87,6 +88,44 @@ TEST(SupervisorTerminal, TimesOutWhenNoPromptComes) {
   } catch (const SupervisorError& e) {
     EXPECT_NE(std::string(e.what()).find("no prompt"), std::string::npos) << e.what();
   }
+}
+
+// The peer's process, not a timer, decides (issue #14): on the real clock a live peer's
+// silence is still a timeout; on the simulated clock it is waited for until the reply comes.
+TEST(SupervisorTerminal, OnTheRealClockALivePeersSilenceStillTimesOut) {
+  PtyPair pty;  // nobody answers
+  SupervisorTerminal t(SerialLine::open({pty.slave_path(), 9600}));
+  int waits = 0;
+  t.set_peer({::getpid(), "this test", false, [&waits](const std::string&) { ++waits; }});
+  try {
+    (void)t.execute("STATUS", 30 * rt::kNanosPerMilli);
+    ADD_FAILURE() << "no timeout";
+  } catch (const PeerGoneError& e) {
+    ADD_FAILURE() << "a live peer called gone: " << e.what();
+  } catch (const SupervisorError& e) {
+    EXPECT_NE(std::string(e.what()).find("no prompt"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(waits, 0);
+}
+
+TEST(SupervisorTerminal, OnTheSimClockALivePeerIsWaitedForPastTheTimeoutAndItsReplyRead) {
+  PtyPair pty;
+  SerialLine robot = pty.take_master();
+  SupervisorTerminal t(SerialLine::open({pty.slave_path(), 9600}));
+  std::string said;
+  // The reply is written only once the terminal said it waits: it comes after the timeout.
+  t.set_peer({::getpid(), "this test", true, [&](const std::string& line) {
+                said = line;
+                const std::string reply = "STATUS\r\nall well\r\n.";
+                (void)robot.write_all(
+                    {reinterpret_cast<const std::uint8_t*>(reply.data()), reply.size()},
+                    rt::kNanosPerSecond);
+              }});
+  const SupervisorReply r = t.execute("STATUS", 30 * rt::kNanosPerMilli);
+  EXPECT_TRUE(r.ok);
+  EXPECT_EQ(r.text(), "all well");
+  EXPECT_NE(said.find("no reply to 'STATUS'"), std::string::npos) << said;
+  EXPECT_NE(said.find("this test is alive: waiting for it"), std::string::npos) << said;
 }
 
 TEST(SupervisorTerminal, ReportsABrokenLine) {

@@ -160,6 +160,15 @@ CellController::CellController(const RacConfig& config, CellProfile profile,
                                                     sampler_rate(config.sensor, clock_));
   supervisor_ = std::make_unique<val::SupervisorTerminal>(
       std::move(links_.supervisor), rt::from_seconds(config.supervisor.timeout_s));
+  if (links_.simulator_pid > 0) {
+    // On the simulated clock no real-time wait may decide an outcome: a simulator slow to
+    // answer is waited for while its process lives (issue #14); a dead one is named at once.
+    supervisor_->set_peer(
+        {links_.simulator_pid,
+         "the simulated cell (cellsim, pid " + std::to_string(links_.simulator_pid) + ")",
+         clock_.kind() == rt::ClockKind::kSim,
+         [this](const std::string& line) { log_event(line); }});
+  }
   nnc::FtScaling scaling = kb.scaling();
   nnc_ = std::make_unique<nnc::NncController>(profile_.learning, scaling, kb);
   // The NNC's work between a capture and its command takes real time on the real clock only
