@@ -28,3 +28,9 @@ rac_add_gtest(rac_test_cell_liveness
   SOURCES test_simulator_liveness.cpp
   LIBS rac_cell LABELS "integration;fault" TIMEOUT 300)
 add_dependencies(rac_test_cell_liveness cellsim)
+# The simulated clock under strace-held fsyncs (issue #14 item 8): ~60 s, label `slow`; skips
+# with the reason when strace is missing (scripts/setup installs it) or ptrace is refused.
+rac_add_gtest(rac_test_cell_sim_clock_stalls
+  SOURCES test_sim_clock_stalls.cpp
+  LIBS nlohmann_json::nlohmann_json LABELS "integration;slow" TIMEOUT 600)
+add_dependencies(rac_test_cell_sim_clock_stalls rac cellsim)

@@ -370,6 +370,12 @@ bool CellController::start_alter_session(const InsertionPlan& plan) {
 void CellController::end_alter_session() {
   const auto r = supervisor("NOALTER");
   if (!r.ok) (void)supervisor("ABORT");
+  // VAL wrote its NOALTER (or abort) frame before the supervisor's reply: let the ALTER thread
+  // read it before the counters are logged, so they come out the same however loaded the
+  // machine is (rx_frames differed by one under strace). Real time: the clock stands still.
+  for (int i = 0; i < 2000 && motion_port_->status().state == LinkState::kActive; ++i) {
+    std::this_thread::sleep_for(std::chrono::microseconds(500));
+  }
   forget_session_val_faults();
   log_link_counters();
 }
