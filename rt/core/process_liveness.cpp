@@ -1,12 +1,14 @@
 #include "rt/core/process_liveness.hpp"
 
+#include <fcntl.h>
 #include <poll.h>
 #include <sys/syscall.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <cstdio>
 #include <cstring>
-#include <fstream>
 
 namespace rac::rt {
 namespace {
@@ -18,14 +20,21 @@ std::string describe_end(const siginfo_t& info) {
 }
 
 // A process that is not our child: alive while /proc shows it in any state but zombie/dead.
-ProcessFate fate_from_proc(pid_t pid) {
-  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
-  std::string line;
-  if (!std::getline(stat, line)) return {false, "gone"};
-  const auto paren = line.rfind(')');  // the command name may hold spaces and parentheses
-  const char state = paren != std::string::npos && paren + 2 < line.size() ? line[paren + 2] : '?';
-  if (state == 'Z' || state == 'X') return {false, "gone (a zombie)"};
-  return {};
+// Reads into a stack buffer: no allocation.
+bool alive_in_proc(pid_t pid) noexcept {
+  char path[48];
+  std::snprintf(path, sizeof path, "/proc/%d/stat", static_cast<int>(pid));
+  const int fd = ::open(path, O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return errno != ENOENT;  // no such process; any other failure judges nothing
+  char buf[512];
+  const ssize_t n = ::read(fd, buf, sizeof buf - 1);
+  const int err = errno;
+  ::close(fd);
+  if (n <= 0) return n < 0 && err != ESRCH;  // ESRCH: it ended while we read
+  buf[n] = '\0';
+  const char* paren = std::strrchr(buf, ')');  // the command name may hold spaces and ')'
+  if (paren == nullptr || paren[1] == '\0' || paren[2] == '\0') return true;
+  return paren[2] != 'Z' && paren[2] != 'X';
 }
 
 }  // namespace
@@ -36,7 +45,17 @@ ProcessFate process_fate(pid_t pid) {
     if (info.si_pid == 0) return {};  // our child, not ended (running, sleeping or stopped)
     return {false, describe_end(info)};
   }
-  return fate_from_proc(pid);  // ECHILD: not our child (or already reaped)
+  // ECHILD: not our child (or already reaped).
+  return alive_in_proc(pid) ? ProcessFate{} : ProcessFate{false, "gone"};
+}
+
+bool process_alive(pid_t pid) noexcept {
+  if (pid <= 0) return true;  // no process named: nothing to judge by
+  siginfo_t info{};
+  if (::waitid(P_PID, static_cast<id_t>(pid), &info, WEXITED | WNOHANG | WNOWAIT) == 0) {
+    return info.si_pid == 0;
+  }
+  return alive_in_proc(pid);
 }
 
 ProcessFate await_process_end(pid_t pid, Nanos within) {

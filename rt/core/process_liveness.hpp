@@ -24,6 +24,10 @@ struct ProcessFate {
 /// it; any other process through /proc/PID/stat (a zombie counts as gone).
 ProcessFate process_fate(pid_t pid);
 
+/// The same judgement, without allocating: for a real-time thread's rare check (a SimClock
+/// sleeper that heard no tick for a while asks whether the clock's master still lives).
+bool process_alive(pid_t pid) noexcept;
+
 /// After a sign that the peer may be dying (its end of a line closed): waits up to `within`
 /// (real time) for the process to end, woken by the end itself (a pidfd), then says what it
 /// is. The wait only tells a dying process from a live one whose line broke; it never decides

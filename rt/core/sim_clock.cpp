@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "rt/core/futex.hpp"
+#include "rt/core/process_liveness.hpp"
 
 namespace rac::rt {
 
@@ -32,6 +33,7 @@ SimClock SimClock::create(const std::string& name) {
   Mapping m = Mapping::create_shm(name, sizeof(Shared));
   auto* s = new (m.data()) Shared{};
   s->now.store(0);
+  s->master_pid.store(static_cast<std::int32_t>(::getpid()));
   s->magic = kMagic;
   return SimClock(std::move(m));
 }
@@ -74,6 +76,14 @@ bool SimClock::sleep_until(Nanos deadline) noexcept {
       break;
     }
     futex_wait(s->tick, tick, kRecheck);
+    // No tick for kRecheck: the master is slow (waited for) or its process is gone (the clock
+    // will never move again: shut it down for every waiter, as the master would have).
+    if (s->tick.load(std::memory_order_acquire) == tick &&
+        !process_alive(s->master_pid.load(std::memory_order_acquire))) {
+      s->shutdown.store(1, std::memory_order_release);
+      s->tick.fetch_add(1, std::memory_order_acq_rel);
+      futex_wake_all(s->tick);
+    }
   }
   if (slot != nullptr) slot->wake_at.store(kRunning, std::memory_order_release);
   return alive;

@@ -26,7 +26,7 @@
 namespace rac::rt {
 
 namespace sim_clock_detail {
-constexpr std::uint32_t kMagic = 0x52414343;  // "RACC"
+constexpr std::uint32_t kMagic = 0x52414344;  // "RACD" (RACC had no master_pid)
 constexpr int kMaxParticipants = 32;
 constexpr Nanos kRunning = -1;  // a slot whose thread is running (not waiting)
 
@@ -44,6 +44,7 @@ struct Shared {
   std::atomic<std::uint32_t> waiters;  // futex: bumped when a participant starts waiting
   std::atomic<std::uint32_t> shutdown;
   std::atomic<std::int32_t> released_rank;  // participants up to this rank may run at `now`
+  std::atomic<std::int32_t> master_pid;     // the process that advances `now` (create())
   Slot slots[kMaxParticipants];
 };
 }  // namespace sim_clock_detail
@@ -62,7 +63,9 @@ class SimClock final : public Clock {
 
   [[nodiscard]] Nanos now() const noexcept override;
   /// Registered threads are counted by the master; unregistered ones just wait. Returns false
-  /// once the master shut the clock down.
+  /// once the master shut the clock down, or once its process is gone: a sleeper that heard
+  /// no tick for 100 ms of real time asks the master's process (rt/core/process_liveness.hpp;
+  /// a slow master is waited for, a dead one shuts the clock down for every waiter).
   bool sleep_until(Nanos deadline) noexcept override;
   [[nodiscard]] ClockKind kind() const noexcept override { return ClockKind::kSim; }
   [[nodiscard]] const std::string& name() const noexcept { return mapping_.name(); }

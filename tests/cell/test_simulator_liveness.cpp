@@ -23,7 +23,7 @@
 namespace {
 using namespace rac::cell;
 
-enum class Stall { kNone, kStopAfterTheFirstInsertion };
+enum class Stall { kNone, kStopAfterTheFirstInsertion, kKillInTheFirstInsertion };
 
 // After the first insertion, stops cellsim (SIGSTOP) and waits until it is stopped; resumes it
 // (SIGCONT) when the host says it waits for the live simulator rather than timing out.
@@ -31,7 +31,12 @@ class Staller final : public CellObserver {
  public:
   Staller(pid_t simulator, Stall how) : pid_(simulator), how_(how) {}
   void on_sample(const WrenchSample&) noexcept override {}
-  void on_step(const StepView&) override {}
+  void on_step(const StepView&) override {
+    if (how_ != Stall::kKillInTheFirstInsertion || killed_.exchange(true)) return;
+    ASSERT_EQ(::kill(pid_, SIGKILL), 0);
+    siginfo_t info{};
+    ASSERT_EQ(::waitid(P_PID, static_cast<id_t>(pid_), &info, WEXITED | WNOWAIT), 0);
+  }
   void on_event(const std::string& line) override {
     if (stopped_ && line.find("is alive: waiting for it") != std::string::npos) {
       waited_ = true;
@@ -53,7 +58,7 @@ class Staller final : public CellObserver {
  private:
   pid_t pid_;
   Stall how_;
-  std::atomic<bool> stopped_{false}, waited_{false}, resumed_{false};
+  std::atomic<bool> stopped_{false}, waited_{false}, resumed_{false}, killed_{false};
 };
 
 struct Loaded {
@@ -69,11 +74,11 @@ struct Outcome {
   bool waited = false;
 };
 
-// Two short insertions on the lock-step cell, the host's supervisor timeout at 0.2 s.
-Outcome two_insertions(Stall stall) {
+// Two short insertions on the lock-step cell, the host's supervisor timeout `timeout_s`.
+Outcome two_insertions(Stall stall, double timeout_s = 0.2) {
   rac::test::TempDir dir;
   Loaded l;
-  l.config.supervisor.timeout_s = 0.2;
+  l.config.supervisor.timeout_s = timeout_s;
   SimulatedCell sim({l.config_dir, "circular-chamfered", 3, "sim", dir / "cellsim.log"}, l.config);
   CellLinks links = sim.take_links();
   Staller staller(links.simulator_pid, stall);
@@ -149,6 +154,20 @@ TEST(SimulatorLiveness, ADeadSimulatorIsReportedAtOnceAsItsOwnErrorNamingItsProc
   EXPECT_NE(error.find("cellsim, pid " + std::to_string(pid) + ")"), std::string::npos) << error;
   EXPECT_NE(error.find("killed by signal 9"), std::string::npos) << error;
   EXPECT_NE(error.find("'STATUS'"), std::string::npos) << error;
+}
+
+// The simulator killed in the middle of an insertion, while the host's threads sleep on its
+// clock: they see its process gone (not a timer), the campaign ends with the error naming it
+// and the report is returned (it used to hang for good, every thread asleep on a dead clock).
+TEST(SimulatorLiveness, ASimulatorKilledMidInsertionEndsTheCampaignNamingItsProcess) {
+  const Outcome out = two_insertions(Stall::kKillInTheFirstInsertion, 60);
+  ASSERT_EQ(out.report.insertions.size(), 2u);
+  const InsertionReport& first = out.report.insertions[0];
+  EXPECT_EQ(first.result, "stopped") << first.comment;
+  EXPECT_NE(first.comment.find("(cellsim, pid "), std::string::npos) << first.comment;
+  EXPECT_NE(first.comment.find("killed by signal 9"), std::string::npos) << first.comment;
+  EXPECT_EQ(first.comment.find("no prompt within"), std::string::npos) << first.comment;
+  EXPECT_EQ(out.report.insertions[1].result, "stopped");
 }
 
 }  // namespace
