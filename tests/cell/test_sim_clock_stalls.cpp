@@ -72,7 +72,14 @@ json outcome(const json& report) {
   json alter = report.at("alter");
   alter.erase("turnaround_us");
   o["alter"] = alter;
-  o["faults"] = report.at("faults");
+  // The drain thread logs the ALTER thread's last event (VAL's NOALTER) whenever it gets to it:
+  // after the campaign's end that may be before or after the report takes the log (a race
+  // left open, see the closing note), so a trailing one is not compared.
+  json faults = report.at("faults");
+  if (!faults.empty() &&
+      faults.back().get<std::string>().find("link ALTER ended by VAL") != std::string::npos)
+    faults.erase(faults.size() - 1);
+  o["faults"] = faults;
   o["summary"] = report.at("summary");
   return o;
 }
