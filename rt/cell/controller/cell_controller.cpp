@@ -166,6 +166,15 @@ CellController::CellController(const RacConfig& config, CellProfile profile,
                                                     sampler_rate(config.sensor, clock_));
   supervisor_ = std::make_unique<val::SupervisorTerminal>(
       std::move(links_.supervisor), rt::from_seconds(config.supervisor.timeout_s));
+  if (links_.simulator_pid > 0) {
+    // On the simulated clock no real-time wait may decide an outcome: a simulator slow to
+    // answer is waited for while its process lives (issue #14); a dead one is named at once.
+    supervisor_->set_peer(
+        {links_.simulator_pid,
+         "the simulated cell (cellsim, pid " + std::to_string(links_.simulator_pid) + ")",
+         clock_.kind() == rt::ClockKind::kSim,
+         [this](const std::string& line) { log_event(line); }});
+  }
   nnc::FtScaling scaling = kb.scaling();
   nnc_ = std::make_unique<nnc::NncController>(profile_.learning, scaling, kb);
   // The NNC's work between a capture and its command takes real time on the real clock only
@@ -423,6 +432,12 @@ bool CellController::start_alter_session(const InsertionPlan& plan) {
 void CellController::end_alter_session() {
   const auto r = supervisor("NOALTER");
   if (!r.ok) (void)supervisor("ABORT");
+  // VAL wrote its NOALTER (or abort) frame before the supervisor's reply: let the ALTER thread
+  // read it before the counters are logged, so they come out the same however loaded the
+  // machine is (rx_frames differed by one under strace). Real time: the clock stands still.
+  for (int i = 0; i < 2000 && motion_port_->status().state == LinkState::kActive; ++i) {
+    std::this_thread::sleep_for(std::chrono::microseconds(500));
+  }
   forget_session_val_faults();
   log_link_counters();
 }
