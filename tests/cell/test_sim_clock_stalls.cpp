@@ -72,14 +72,9 @@ json outcome(const json& report) {
   json alter = report.at("alter");
   alter.erase("turnaround_us");
   o["alter"] = alter;
-  // The drain thread logs the ALTER thread's last event (VAL's NOALTER) whenever it gets to it:
-  // after the campaign's end that may be before or after the report takes the log (a race
-  // left open, see the closing note), so a trailing one is not compared.
-  json faults = report.at("faults");
-  if (!faults.empty() &&
-      faults.back().get<std::string>().find("link ALTER ended by VAL") != std::string::npos)
-    faults.erase(faults.size() - 1);
-  o["faults"] = faults;
+  // The fault records (schema 2) hold faults only: VAL's closing NOALTER, which the drain thread
+  // logs whenever it gets to it (before or after the report takes the log), stays in the log.
+  o["faults"] = report.at("faults");
   o["summary"] = report.at("summary");
   return o;
 }
