@@ -252,14 +252,14 @@ class CellController {
   rt::LatencyHistogram retrain_time_;
   bool biased_before_ = false;
   std::string current_parts_;
-  std::mutex step_faults_mutex_;          // console thread adds, control thread fires
+  std::mutex step_faults_mutex_;         // console thread adds, control thread fires
   std::vector<InjectSpec> step_faults_;  // insertion/step-triggered faults, not yet fired
   struct PlannedValFault {
     InjectSpec spec;
     std::uint64_t val_cycle = 0;  // VAL's session cycle for it (0: unknown)
   };
   std::vector<PlannedValFault> session_val_faults_;  // sent to VAL this session (control thread)
-  std::atomic<bool> insertions_run_{false};     // an insertion (and its bias) has run
+  std::atomic<bool> insertions_run_{false};          // an insertion (and its bias) has run
   mutable std::mutex params_mutex_;
   InsertionConfig pending_insertion_;  // set_param writes, insert() copies at its start
   std::atomic<nnc::LearningState> learning_{nnc::LearningState::kOn};
@@ -289,11 +289,11 @@ class CellController {
   std::atomic<std::uint64_t> val_fault_cycle_{0};
   std::atomic<std::uint64_t> session_first_cycle_{1};
   std::vector<std::pair<std::uint64_t, std::uint64_t>> stall_windows_;
-  std::uint64_t telemetry_samples_ = 0;                // drain thread
-  mutable std::mutex wrench_mutex_;                    // the drain thread writes, readers copy
+  std::uint64_t telemetry_samples_ = 0;  // drain thread
+  mutable std::mutex wrench_mutex_;      // the drain thread writes, readers copy
   WrenchSample latest_drained_{};
   std::atomic<CellObserver*> observer_{nullptr};
-  std::function<void()> heartbeat_;                    // drain thread (set before start)
+  std::function<void()> heartbeat_;  // drain thread (set before start)
   [[nodiscard]] RecordingSetup recording_setup() const;
   Recorder recorder_{[this] { return recording_setup(); },  // fed by the drain thread
                      [this] { return sampler_.telemetry().drops(); }};
