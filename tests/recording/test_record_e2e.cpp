@@ -181,6 +181,14 @@ TEST(RecordE2e, RacRunRecordsFromItsFirstCycleTheConsoleStopsAndStartsAndRacRepl
   // finished (renamed, with its trailer) on the way out and named in the log.
   const std::string second = ask(*c, "record start later");
   EXPECT_TRUE(second.starts_with("OK recording to " + (dir / "out" / "later").string())) << second;
+  // Stopped before the drain thread wrote a row, it would be an empty recording (which replay
+  // refuses as such): wait for its first rows, as the daemon counts them.
+  std::string status = ask(*c, "record status");
+  for (int i = 0; i < 1000 && rows_in(status) == 0; ++i) {
+    std::this_thread::sleep_for(10ms);
+    status = ask(*c, "record status");
+  }
+  EXPECT_GT(rows_in(status), 0u) << status;
   rac.terminate();
   EXPECT_EQ(rac.wait(), 0);
   const std::string log = read_text(dir / "rac.log");
