@@ -89,11 +89,14 @@ TEST(SimClockStalls, FsyncsHeldSixSecondsInTheKnowledgeBaseSavesChangeNothingInT
   ASSERT_GE(plain.insertion(0).at("new_patterns").get<int>(), 1)
       << "insertion 1 learnt nothing, so no save was held: the test would test nothing";
 
-  // The first save's two fsyncs (the file, its directory), 6 s each.
+  // The first save's two fsyncs (the file, its directory), 6 s each. LeakSanitizer cannot run
+  // under ptrace (it aborts rac at exit in the ASan build), so the traced run checks no leaks;
+  // the plain run above still does.
   const auto trace = held.dir / "fsync.trace";
   run(held,
-      "strace -f --seccomp-bpf -y -o " + trace.string() +
-          " -e trace=fsync -e inject=fsync:delay_enter=6000000:when=1..2 ",
+      "ASAN_OPTIONS=\"${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0\" strace -f --seccomp-bpf -y "
+      "-o " +
+          trace.string() + " -e trace=fsync -e inject=fsync:delay_enter=6000000:when=1..2 ",
       campaign);
   ASSERT_EQ(held.exit_code, 0) << held.output;
   const std::string fsyncs = read_file(trace);
