@@ -115,4 +115,18 @@ TEST_F(RecordReplay, AChangedRecordedValueIsFoundOnItsRow) {
   EXPECT_EQ(c.wrench_equal, c.rows - 1);
 }
 
+// A jr3sim that dies is told from a slow one by its process: the replay says it exited, at
+// once, rather than waiting out a real-time limit (which a loaded machine can also exceed).
+TEST_F(RecordReplay, AJr3simThatExitsIsReportedAsExitedNotAsSlow) {
+  ASSERT_TRUE(std::filesystem::is_regular_file(rec_->summary.file));
+  try {
+    (void)replay_recording(rec_->summary.file, "/bin/false");
+    FAIL() << "a replay through /bin/false returned";
+  } catch (const RecordingError& e) {
+    EXPECT_NE(std::string(e.what()).find("jr3sim exited (status 1) before it created its area"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 }  // namespace

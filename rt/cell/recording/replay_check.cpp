@@ -52,21 +52,41 @@ class Child {
     pid_ = -1;
     return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
   }
+  /// Throws, naming `what` was awaited, when the child has exited: a dead jr3sim is told from
+  /// a slow one by its process, not by a timer (a loaded machine can take any time to start it).
+  void require_alive(const char* what) {
+    int st = 0;
+    if (pid_ <= 0 || ::waitpid(pid_, &st, WNOHANG) != pid_) return;
+    pid_ = -1;
+    throw RecordingError("replay: jr3sim exited (" +
+                         (WIFEXITED(st) ? "status " + std::to_string(WEXITSTATUS(st))
+                                        : "signal " + std::to_string(WTERMSIG(st))) +
+                         ") before it " + std::string(what));
+  }
 
  private:
   pid_t pid_ = -1;
 };
 
-jr3::MappedArea open_when_ready(const std::string& name, const rt::SimClock& clock) {
-  for (int i = 0; i < 10000; ++i) {  // up to ~10 s: jr3sim starting on a loaded machine
+// Polls until jr3sim has created its area and joined the clock, for as long as it lives (the
+// test's own timeout bounds a jr3sim that hangs alive).
+jr3::MappedArea open_when_ready(const std::string& name, const rt::SimClock& clock, Child& child) {
+  for (;;) {
     try {
       jr3::MappedArea m = jr3::open_sim_area(name);
       if (m.area.load(jr3::offset::kModelNo) != 0 && clock.participants() == 1) return m;
     } catch (const rt::SharedMemoryError&) {
     }
+    child.require_alive("created its area and joined the clock");
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
-  throw RecordingError("replay: jr3sim did not create " + name + " and join the clock in 10 s");
+}
+
+// Registered is not yet waiting: jr3sim reads now() for its first deadline after it joins.
+// An advance before that read would start it a tick late, one DSP sample behind every row
+// (seen under stress-ng). Quiescent means it sleeps until the first tick.
+void wait_until_waiting(rt::SimClock& clock, Child& child, const char* what) {
+  while (!clock.wait_until_quiescent(rt::kNanosPerSecond)) child.require_alive(what);
 }
 
 std::string hz(double rate) {
@@ -184,12 +204,8 @@ ReplayComparison replay_recording(const std::filesystem::path& file,
   const std::string shm = rt::unique_shm_name("replay-jr3");
   Child child(jr3sim, {"--shm", shm, "--sim-clock", clock.name(), "--replay", file.string(),
                        "--samples", std::to_string(samples + 8)});  // + 8: the last row's ticks
-  const jr3::MappedArea mapped = open_when_ready(shm, clock);
-  // Registered is not yet waiting: jr3sim reads now() for its first deadline after it joins.
-  // An advance before that read would start it a tick late, one DSP sample behind every row
-  // (seen under stress-ng). Quiescent means it sleeps until the first tick.
-  if (!clock.wait_until_quiescent(10 * rt::kNanosPerSecond))
-    throw RecordingError("replay: jr3sim joined the clock but never waited on it");
+  const jr3::MappedArea mapped = open_when_ready(shm, clock, child);
+  wait_until_waiting(clock, child, "waited on the clock it joined");
   Sampler sampler(mapped.area, info.setup.sampler);
   std::optional<std::uint16_t> count1_offset;
   for (std::size_t i = 0; i < rows.size(); ++i) {
@@ -198,8 +214,7 @@ ReplayComparison replay_recording(const std::filesystem::path& file,
     // row's own DSP sample (at 8 kHz every tick; below it the samples between are interpolated).
     for (int k = 0; k < (i == 0 ? 1 : ticks_per_row); ++k) {
       clock.advance_to(clock.now() + kTick);
-      if (!clock.wait_until_quiescent(10 * rt::kNanosPerSecond))
-        throw RecordingError("replay: jr3sim stopped answering at row " + std::to_string(i));
+      wait_until_waiting(clock, child, "stepped every row");
     }
     if (tares[i]) {
       sampler.request_tare();
