@@ -1,6 +1,7 @@
 # rac_cell: the controller itself and the composition root (depends on everything else).
 add_library(rac_cell STATIC
   doctor.cpp
+  campaign/campaign_loop.cpp
   campaign/campaign_plan.cpp
   campaign/campaign_plots.cpp
   campaign/campaign_report.cpp

@@ -13,6 +13,7 @@
 
 #include "io/val/val_error.hpp"
 #include "nnc/kb_file.hpp"
+#include "rt/cell/campaign/campaign_loop.hpp"
 #include "rt/cell/campaign/campaign_runner.hpp"
 #include "rt/cell/campaign/simulated_cell.hpp"
 #include "rt/cell/config/learning_profile_file.hpp"
@@ -94,7 +95,7 @@ Outcome two_insertions(Stall stall, double timeout_s = 0.2) {
     cell.start();
     EXPECT_TRUE(cell.supervisor("CALIBRATE").ok);
     EXPECT_EQ(cell.set_param("end_depth_mm", 1.0), "");  // short insertions: ~30 moves
-    out.report = run_plan(cell, plan, true);
+    out.report = run_plan(cell, plan);
   }
   staller.resume();  // in case the host gave up instead of waiting
   out.waited = staller.waited();

@@ -9,6 +9,7 @@
 #include "rt/cell/app/console_control.hpp"
 #include "rt/cell/app/console_queries.hpp"
 #include "rt/cell/app/record_commands.hpp"
+#include "rt/cell/campaign/campaign_loop.hpp"
 #include "rt/cell/campaign/campaign_plan.hpp"
 #include "rt/cell/campaign/campaign_report.hpp"
 #include "rt/cell/config/kb_paths.hpp"
@@ -149,51 +150,25 @@ ConsoleCampaign prepare_campaign(ConsoleSession& s, const std::string& arg,
   return c;
 }
 
-// Why the campaign must hold before its next insertion, or "" to go on. After a force limit or
-// a link fault the operator's usual move is made (peg home, reset), as `rac campaign` does; an
-// operator's stop or e-stop is never cleared here: only the operator's own `reset` leaves it.
-std::string hold_reason(CellController& cell, const std::stop_token& stop) {
-  Safety& safety = cell.safety();
-  if (safety.active(SafetyCause::kOperatorStop) || safety.active(SafetyCause::kEmergencyStop)) {
-    return "operator stop (" + safety.describe_active() + "): the cell holds until 'reset'";
-  }
-  if (stop.stop_requested()) return "the campaign job was stopped";
-  if (safety.motion_allowed()) return "";
-  (void)cell.supervisor("HOME");
-  const auto r = cell.reset();
-  return r.still_active.empty() ? "" : "safe state (" + safety.describe_active() + ") stays";
-}
-
+// The console's campaign job runs the one campaign loop; its hooks publish an event after
+// every insertion and the progress, and the job's stop holds the rest.
 CampaignReport run_console_campaign(CellController& cell, console::JobRunner& jobs,
                                     const CampaignPlan& plan, const std::stop_token& stop) {
-  CampaignReport report;
-  report.campaign = plan.name;
-  std::string held;
-  const std::size_t total = plan.insertions.size();
-  int successes = 0;
-  for (std::size_t i = 0; i < total; ++i) {
-    const int index = static_cast<int>(i + 1);
-    if (held.empty()) held = hold_reason(cell, stop);
-    InsertionReport r;
-    if (held.empty()) {
-      r = cell.insert(plan.insertions[i], index);
-    } else {
-      r = report_for(plan.insertions[i], index);
-      r.comment = "not run: " + held;
-    }
+  int done = 0, successes = 0;
+  CampaignLoopHooks hooks;
+  hooks.cancelled = [&stop]() -> std::string {
+    return stop.stop_requested() ? "the campaign job was stopped" : "";
+  };
+  hooks.after_insertion = [&](const InsertionReport& r, std::size_t total, bool ran) {
+    ++done;
     successes += r.result == "ok" ? 1 : 0;
-    publish_insertion(jobs, r, "campaign", plan.name, total, held.empty());
+    publish_insertion(jobs, r, "campaign", plan.name, total, ran);
     jobs.publish("progress", "job=campaign campaign=" + plan.name +
-                                 " done=" + std::to_string(i + 1) + " of=" + std::to_string(total) +
+                                 " done=" + std::to_string(done) + " of=" + std::to_string(total) +
                                  " ok=" + std::to_string(successes) +
-                                 " failed=" + std::to_string(static_cast<int>(i + 1) - successes));
-    report.insertions.push_back(std::move(r));
-  }
-  cell.fill_figures(report);
-  const auto caps = rt::probe_capabilities();
-  report.rt.preempt_rt = caps.preempt_rt;
-  report.rt.isolated_cpus = caps.isolated_cpus;
-  return report;
+                                 " failed=" + std::to_string(done - successes));
+  };
+  return run_plan(cell, plan, hooks);
 }
 
 // The campaign job: start from the campaign's knowledge base, run, write the report like

@@ -6,32 +6,18 @@
 
 #include "io/jr3/mapping.hpp"
 #include "nnc/kb_file.hpp"
+#include "rt/cell/campaign/campaign_loop.hpp"
 #include "rt/cell/campaign/simulated_cell.hpp"
 #include "rt/cell/config/learning_profile_file.hpp"
 #include "rt/cell/config/rac_config.hpp"
 #include "rt/cell/controller/cell_controller.hpp"
 #include "rt/cell/faults/inject_spec.hpp"
 #include "rt/cell/insertion/insertion_procedure.hpp"
-#include "rt/core/rt_capability.hpp"
 #include "rt/core/shared_memory.hpp"
 #include "rt/core/sim_clock.hpp"
 
 namespace rac::cell {
 namespace {
-
-// After a stop (force limit, abort...), the operator moves the peg away and resets. An
-// operator's own stop or e-stop, and an e-stop on VAL's side (someone pressed the pendant's
-// button), are the operator's to clear: the campaign holds and runs no more.
-bool reposition(CellController& cell) {
-  if (cell.safety().active(SafetyCause::kOperatorStop) ||
-      cell.safety().active(SafetyCause::kEmergencyStop) ||
-      cell.safety().active(SafetyCause::kValEStop)) {
-    return false;
-  }
-  (void)cell.supervisor("HOME");
-  const auto r = cell.reset();
-  return r.still_active.empty();
-}
 
 void progress(const InsertionReport& r, std::size_t total) {
   std::fprintf(stderr, "insertion %d/%zu: %s, %d motions (%d alignment), %d new patterns\n",
@@ -40,46 +26,6 @@ void progress(const InsertionReport& r, std::size_t total) {
 }
 
 }  // namespace
-
-CampaignReport run_plan(CellController& cell, const CampaignPlan& plan, bool quiet,
-                        const std::function<bool()>& cancelled) {
-  // Simulated time stands still between insertions too: the campaign's outcome then depends on
-  // simulated time only, never on how fast this thread gets through its set-up on a busy host.
-  const auto participant = cell.join_lockstep();
-  CampaignReport report;
-  report.campaign = plan.name;
-  bool can_continue = true;
-  for (std::size_t i = 0; i < plan.insertions.size(); ++i) {
-    if (cancelled && cancelled()) can_continue = false;
-    const int index = static_cast<int>(i + 1);
-    InsertionReport r;
-    if (can_continue) {
-      try {
-        r = cell.insert(plan.insertions[i], index);
-      } catch (const std::exception& e) {
-        // A link that stops answering (the supervisor line, cellsim gone) ends the campaign,
-        // but the insertions run so far and this one's cause still reach the report.
-        r = report_for(plan.insertions[i], index);
-        r.result = "stopped";
-        r.comment = std::string("controller error: ") + e.what();
-        can_continue = false;
-      }
-    } else {
-      r = report_for(plan.insertions[i], index);
-      r.result = "stopped";
-      r.comment = "not run: the cell could not leave its safe state (" +
-                  cell.safety().describe_active() + ")";
-    }
-    if (!quiet) progress(r, plan.insertions.size());
-    report.insertions.push_back(std::move(r));
-    if (can_continue && !cell.safety().motion_allowed()) can_continue = reposition(cell);
-  }
-  cell.fill_figures(report);
-  const auto caps = rt::probe_capabilities();
-  report.rt.preempt_rt = caps.preempt_rt;
-  report.rt.isolated_cpus = caps.isolated_cpus;
-  return report;
-}
 
 CampaignReport run_campaign(const CampaignOptions& o) {
   if (o.clock != "sim" && o.clock != "real")
@@ -117,7 +63,13 @@ CampaignReport run_campaign(const CampaignOptions& o) {
     for (const auto& s : specs) cell.inject(s);
     const auto calibrate = cell.supervisor("CALIBRATE");
     if (!calibrate.ok) throw CampaignError("cellsim refused CALIBRATE: " + calibrate.error);
-    report = run_plan(cell, plan, o.quiet);
+    CampaignLoopHooks hooks;
+    if (!o.quiet) {
+      hooks.after_insertion = [](const InsertionReport& r, std::size_t total, bool) {
+        progress(r, total);
+      };
+    }
+    report = run_plan(cell, plan, hooks);
   }
   report.identity = identity;
   cell.stop();

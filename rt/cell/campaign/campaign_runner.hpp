@@ -1,9 +1,8 @@
 #pragma once
 // `rac campaign FILE`: starts the simulated cell, runs a campaign's insertions one after the
-// other exactly as an operator would through the console (place the peg, run the insertion,
-// reposition after a stop), and reports.
+// other through the one campaign loop (campaign_loop.hpp), exactly as an operator would through
+// the console, and reports.
 #include <filesystem>
-#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -15,22 +14,14 @@ namespace rac::cell {
 
 struct CampaignOptions {
   std::filesystem::path campaign_file;
-  std::filesystem::path config_dir;         // holds rac.toml, cell/, kb/, profiles/
-  std::string clock = "sim";                // sim | real
-  std::string profile;                      // overrides the campaign's profile when set
-  std::optional<int> insertions;            // run only the first N
-  std::vector<std::string> injections;      // fault specs (inject_spec.hpp)
+  std::filesystem::path config_dir;     // holds rac.toml, cell/, kb/, profiles/
+  std::string clock = "sim";            // sim | real
+  std::string profile;                  // overrides the campaign's profile when set
+  std::optional<int> insertions;        // run only the first N
+  std::vector<std::string> injections;  // fault specs (inject_spec.hpp)
   std::filesystem::path out_dir = "rac-out";
-  bool quiet = false;                       // no per-insertion progress lines
+  bool quiet = false;  // no per-insertion progress lines
 };
-
-class CellController;
-
-/// Runs a plan's insertions on a running controller, repositioning after each stop, and
-/// returns the per-insertion part of the report (figures filled from the controller).
-/// `cancelled` is polled between insertions (the console's stop of a campaign job).
-CampaignReport run_plan(CellController& cell, const CampaignPlan& plan, bool quiet,
-                        const std::function<bool()>& cancelled = {});
 
 /// Runs the campaign and returns its report (also written as out_dir/report.json, traces,
 /// the saved EKB and the cellsim log). @throw CampaignError / ConfigError / CellsimError on
