@@ -30,6 +30,20 @@ TEST(FaultsOnce, ACycleFaultThatAbortsASessionDoesNotFireAgainInTheNext) {
   EXPECT_EQ(run.count_faults("fault_injected", "drop-request"), 2) << run.all_events();
 }
 
+// The issue's second case: two corrupt frames in a row abort the session (VAL gets no reply to
+// either request), and neither fires again in the two sessions after it.
+TEST(FaultsOnce, TwoCorruptFramesThatAbortASessionDoNotFireAgainInTheNext) {
+  CampaignRun run;
+  run_campaign(run, "circular-chamfered",
+               "--insertions 3 --inject frame-corrupt@cycle=100 --inject frame-corrupt@cycle=101");
+  ASSERT_EQ(run.report.at("insertions").size(), 3u) << run.output;
+  EXPECT_EQ(run.result(0), "alter_abort") << run.insertion(0).dump();
+  EXPECT_TRUE(proper(run.result(1))) << run.insertion(1).dump() << run.all_events();
+  EXPECT_TRUE(proper(run.result(2))) << run.insertion(2).dump() << run.all_events();
+  EXPECT_EQ(run.count_events(" as VAL fault badcheck@"), 2) << run.all_events();
+  EXPECT_EQ(run.count_faults("fault_injected", "frame-corrupt"), 2) << run.all_events();
+}
+
 TEST(FaultsOnce, AnOversizedFrameIsCountedInTheLinkCounters) {
   CampaignRun run;
   run_campaign(run, "circular-chamfered", "--insertions 1 --inject oversize-frame@cycle=30");
