@@ -1,6 +1,7 @@
 // rac-nnc run as a real process: outputs on hand-checked inputs, exit status 2 and one
 // "rac-nnc: FILE:LINE: reason" line on malformed input.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 
 #include <fstream>
@@ -30,15 +31,20 @@ class NncTool : public ::testing::Test {
     std::ofstream(p) << text;
     return p;
   }
-  ToolRun run(const std::string& args) {
+  ToolRun run(const std::string& args) { return run_prefixed("", args); }
+  // run() under `timeout 60`: a tool that hangs exits 124.
+  ToolRun run_bounded(const std::string& args) { return run_prefixed("timeout 60 ", args); }
+  rac::test::TempDir dir_;
+
+ private:
+  ToolRun run_prefixed(const std::string& prefix, const std::string& args) {
     const auto out = dir_ / "stdout";
     const auto err = dir_ / "stderr";
-    const std::string cmd = (rac::test::bin_dir() / "rac-nnc").string() + " " + args + " >" +
-                            out.string() + " 2>" + err.string();
+    const std::string cmd = prefix + (rac::test::bin_dir() / "rac-nnc").string() + " " + args +
+                            " >" + out.string() + " 2>" + err.string();
     const int raw = std::system(cmd.c_str());
     return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(out), slurp(err)};
   }
-  rac::test::TempDir dir_;
 };
 
 TEST_F(NncTool, Art1PrintsEveryPresentationAndTheCategoryCount) {
@@ -143,6 +149,24 @@ TEST_F(NncTool, SlopesPrintsEighteenBitsPerStep) {
   // Its output feeds art1 directly.
   const auto bits = write("bits.csv", r.out);
   EXPECT_EQ(run("art1 --rho 0.9 " + bits.string()).status, 0);
+}
+
+// Issue 14 item 13 through the tool itself: a FIFO (once a hang), a device (once an endless
+// read of /dev/zero) and a directory (once "empty file") are refused at once, naming the file
+// and what it is. `timeout` turns a hang back into a failure (exit 124) instead of a stuck test.
+TEST_F(NncTool, KbCheckRefusesAFifoADeviceAndADirectoryWithoutReadingThem) {
+  const auto fifo = dir_.path() / "fifo.kb";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const struct {
+    std::string file, what;
+  } cases[] = {{fifo.string(), "a FIFO"},
+               {"/dev/zero", "a character device"},
+               {dir_.path().string(), "a directory"}};
+  for (const auto& c : cases) {
+    const ToolRun r = run_bounded("kb check " + c.file);
+    EXPECT_EQ(r.status, 2) << c.file << ": " << r.err;
+    EXPECT_EQ(r.err, "rac-nnc: " + c.file + ":0: not a knowledge base file: " + c.what + "\n");
+  }
 }
 
 }  // namespace
