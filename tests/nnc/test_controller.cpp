@@ -2,6 +2,8 @@
 // retrain modes, statistics, and zero allocations after construction.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "nnc/controller.hpp"
 #include "nnc/derived_pkb.hpp"
 #include "nnc/errors.hpp"
@@ -146,16 +148,61 @@ TEST(NncController, RejectsAKnowledgeBaseLargerThanItsCapacityAndBadProfiles) {
   EXPECT_THROW(make(p), ParameterError);
 }
 
+// A clock whose every read costs `cost` ns: a call that reads it twice (start, end) spent
+// exactly `cost`, so the timing statistics have known values.
+class CostingClock final : public rt::Clock {
+ public:
+  rt::Nanos cost = 0;
+  [[nodiscard]] rt::Nanos now() const noexcept override {
+    const rt::Nanos t = now_;
+    now_ += cost;
+    return t;
+  }
+  bool sleep_until(rt::Nanos deadline) noexcept override {
+    now_ = std::max(now_, deadline);
+    return true;
+  }
+  [[nodiscard]] rt::ClockKind kind() const noexcept override { return rt::ClockKind::kReal; }
+
+ private:
+  mutable rt::Nanos now_ = 1'000'000;
+};
+
 TEST(NncController, RecordsTimingOfPredictAndRetrain) {
-  NncController nnc = make();
+  CostingClock clock;
+  NncController nnc(small_profile(), FtScaling{}, derived_pkb(PkbKind::kChamfered), clock);
   nnc.begin_insertion(1, LearningState::kOn);
-  for (int i = 0; i < 5; ++i) (void)nnc.predict(Wrench::Zero());
-  (void)nnc.observe(kPressAndPush, Motion::kYPlus, Wrench::Zero(), false);
-  EXPECT_EQ(nnc.stats().predict.count, 5u);
-  EXPECT_GE(nnc.stats().predict.max_ns, nnc.stats().predict.last_ns);
+  for (const rt::Nanos cost : {100, 700, 200}) {  // the longest in the middle: max != last
+    clock.cost = cost;
+    (void)nnc.predict(Wrench::Zero());
+  }
+  EXPECT_EQ(nnc.stats().predict.count, 3u);
+  EXPECT_EQ(nnc.stats().predict.last_ns, 200);
+  EXPECT_EQ(nnc.stats().predict.max_ns, 700);
+  EXPECT_EQ(nnc.stats().predict.total_ns, 1000);
+  EXPECT_EQ(nnc.stats().retrain.count, 0u);
+
+  clock.cost = 5000;  // a learnt pair: one full rebuild, timed once
+  ASSERT_TRUE(nnc.observe(kPressAndPush, Motion::kYPlus, Wrench::Zero(), false).learnt);
   EXPECT_EQ(nnc.stats().retrain.count, 1u);
-  EXPECT_GT(nnc.stats().retrain.total_ns, 0);
-  EXPECT_EQ(nnc.stats().processing_ns, nnc.stats().predict.total_ns + nnc.stats().retrain.total_ns);
+  EXPECT_EQ(nnc.stats().retrain.last_ns, 5000);
+  EXPECT_EQ(nnc.stats().retrain.max_ns, 5000);
+  EXPECT_EQ(nnc.stats().processing_ns, 1000 + 5000);
+  clock.cost = 0;  // a recall is not timed as work: nothing changes
+  (void)nnc.observe(kPressAndPush, Motion::kXMinus, wrench(2, 0, 2, 0, 0, 0), false);
+  EXPECT_EQ(nnc.stats().processing_ns, 6000);
+
+  // The next insertion starts its processing time at zero; predict and retrain keep theirs.
+  nnc.begin_insertion(2, LearningState::kOn);
+  EXPECT_EQ(nnc.stats().processing_ns, 0);
+  clock.cost = 50;
+  (void)nnc.predict(Wrench::Zero());
+  EXPECT_EQ(nnc.stats().processing_ns, 50);
+  EXPECT_EQ(nnc.stats().predict.count, 4u);
+  EXPECT_EQ(nnc.stats().predict.last_ns, 50);
+  EXPECT_EQ(nnc.stats().predict.max_ns, 700);
+  EXPECT_EQ(nnc.stats().predict.total_ns, 1050);
+  EXPECT_EQ(nnc.stats().retrain.total_ns, 5000);
 }
 
 TEST(NncControllerNoAlloc, BeginPredictObserveAndRebuildAllocateNothing) {
