@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <vector>
 
@@ -23,7 +24,7 @@ class CaptureOnLockStep : public ::testing::Test {
         sampler_(DataArea(words_.data()), SamplerConfig{}),
         lock_([this](rac::rt::Nanos now) {
           dsp_.step(raw_ + ringing(now));
-          (void)sampler_.step(now);
+          if (now < sampler_stops_at_) (void)sampler_.step(now);
         }) {}
   // The arm's lowest mode after a move, as the simulated cell rings (io/sim/sensor_physics):
   // 10 Hz, damping 0.22, on every force channel, from ring_start_ with ring_lb_ at its peak.
@@ -52,6 +53,9 @@ class CaptureOnLockStep : public ::testing::Test {
   Wrench raw_ = Wrench::Zero();  // written by the test thread only while the master waits
   double ring_lb_ = 0;           // likewise
   rac::rt::Nanos ring_start_ = 0;
+  // From this clock time on the sampler runs no cycle (its thread stalled): the capture feed
+  // gets nothing more while the DSP goes on. Likewise written only while the master waits.
+  rac::rt::Nanos sampler_stops_at_ = std::numeric_limits<rac::rt::Nanos>::max();
   rac::test::LockStep lock_;
   std::optional<rac::rt::SimClock::Registration> registration_;
 };
@@ -118,15 +122,65 @@ TEST_F(CaptureOnLockStep, NoisyReadingIsReportedNotSteadyWithItsSpread) {
   EXPECT_GT(p.max_spread, config.steady_spread);
 }
 
-TEST_F(CaptureOnLockStep, StaleSensorTimesOutNotSteady) {
+// A frozen DSP still gives the sampler a sample every cycle, flagged stale: the window fills
+// at settle + window like any other and the reading is refused as not steady, with the flag.
+TEST_F(CaptureOnLockStep, StaleSensorFillsTheWindowFlaggedAndNotSteady) {
   dsp_.set_frozen(true);
   ASSERT_TRUE(lock_.wait_ticks(10));
   CaptureConfig config;
   config.max_wait = 800 * kNanosPerMilli;
   SteadyStateCapture capture(sampler_, lock_.clock(), config);
   const SpatialPattern p = capture.capture();
+  EXPECT_EQ(p.end, SpatialPattern::End::kSettled);
+  EXPECT_EQ(p.samples, 400u);
   EXPECT_FALSE(p.steady);
   EXPECT_TRUE((p.flags & sample_flag::kStale) != 0);
+  EXPECT_LT(p.waited, config.max_wait);
+}
+
+// No sample at all (the sampler stopped cycling): the wait ends at max_wait on the clock,
+// not before and not a poll later, with an empty window and steady = false.
+TEST_F(CaptureOnLockStep, NoSampleAtAllTimesOutAtMaxWait) {
+  raw_ << 2, -1, 6, 0.5, 0, -0.5;
+  ASSERT_TRUE(lock_.wait_ticks(10));
+  sampler_stops_at_ = lock_.clock().now();
+  CaptureConfig config;
+  config.max_wait = 800 * kNanosPerMilli;
+  SteadyStateCapture capture(sampler_, lock_.clock(), config);
+  const rac::rt::Nanos called = lock_.clock().now();
+  const SpatialPattern p = capture.capture();
+  EXPECT_EQ(p.end, SpatialPattern::End::kTimeout);
+  EXPECT_FALSE(p.steady);
+  EXPECT_EQ(p.samples, 0u);
+  EXPECT_GE(p.waited, config.max_wait);
+  EXPECT_LE(p.waited, config.max_wait + config.poll);
+  EXPECT_EQ(lock_.clock().now() - called, p.waited) << "waited on the lock-step clock";
+}
+
+// The sampler stops halfway through the window (25 ms of its 50, counted from the settle time
+// in fixed mode, from the start in adaptive mode, which takes every sample): the capture does
+// not end on the partial window, nor hang; it times out at max_wait with the samples it had,
+// not steady although they are clean.
+TEST_F(CaptureOnLockStep, APartialWindowTimesOutAtMaxWaitWithWhatItHad) {
+  raw_ << 2, -1, 6, 0.5, 0, -0.5;
+  ASSERT_TRUE(lock_.wait_ticks(10));
+  for (const bool adaptive : {false, true}) {
+    CaptureConfig config;
+    config.adaptive = adaptive;
+    config.max_wait = 800 * kNanosPerMilli;
+    SteadyStateCapture capture(sampler_, lock_.clock(), config);
+    sampler_stops_at_ = lock_.clock().now() + (adaptive ? 0 : config.settle) + 25 * kNanosPerMilli;
+    const SpatialPattern p = capture.capture();
+    sampler_stops_at_ = std::numeric_limits<rac::rt::Nanos>::max();
+    EXPECT_EQ(p.end, SpatialPattern::End::kTimeout) << adaptive;
+    EXPECT_FALSE(p.steady) << adaptive;
+    EXPECT_GE(p.waited, config.max_wait) << adaptive;
+    EXPECT_LE(p.waited, config.max_wait + config.poll) << adaptive;
+    EXPECT_GE(p.samples, 199u) << adaptive;  // 25 ms at 8 kHz
+    EXPECT_LE(p.samples, 201u) << adaptive;
+    EXPECT_LT(p.max_spread, 0.01) << adaptive;
+    EXPECT_LT((p.mean - raw_).cwiseAbs().maxCoeff(), 0.01) << adaptive;
+  }
 }
 
 TEST(CaptureConfig, SettleBelowTheBudgetNeedsAdaptiveMode) {
