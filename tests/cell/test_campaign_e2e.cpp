@@ -5,7 +5,6 @@
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <set>
 #include <string>
 
 #include "tests/support/temp_dir.hpp"
@@ -34,12 +33,22 @@ nlohmann::json report(const rac::test::TempDir& d) {
   return nlohmann::json::parse(in);
 }
 
-const std::set<std::string> kResults{"ok",          "force_limit",  "oscillation", "timeout",
-                                     "alter_abort", "sensor_fault", "stopped"};
+// The report without what is measured in real time (the NNC's CPU time, the start date): on
+// the lock-step clock everything else is decided by the simulated cell and the code alone.
+nlohmann::json without_real_time(nlohmann::json j) {
+  j.erase("started_utc");
+  j["nnc"] = nullptr;
+  for (auto& ins : j["insertions"]) ins.erase("processing_time_s");
+  return j;
+}
 
 }  // namespace
 
-TEST(CampaignEndToEnd, OneInsertionRunsThroughTheThreeLoopsAndReports) {
+// What one insertion of the shipped campaign gives on the simulated clock (figures from
+// `rac campaign circular-chamfered --insertions 1 --profile rac`, the same on every run and
+// every load, see README "The lock-step clock"). A change of any of them is a behaviour change
+// of the controller or of the simulated cell: its own commit, which updates them.
+TEST(CampaignEndToEnd, OneInsertionRunsThroughTheThreeLoopsAndGivesItsKnownResult) {
   rac::test::TempDir d;
   const RacRun r = run_rac("campaign circular-chamfered --insertions 1 --profile rac --out " +
                            d.path().string());
@@ -49,22 +58,65 @@ TEST(CampaignEndToEnd, OneInsertionRunsThroughTheThreeLoopsAndReports) {
   EXPECT_EQ(j["profile"], "rac");
   ASSERT_EQ(j["insertions"].size(), 1u);
   const auto& ins = j["insertions"][0];
-  EXPECT_TRUE(kResults.count(ins["result"].get<std::string>())) << ins["result"];
-  EXPECT_TRUE(ins["total_motions"].is_number_integer());
-  EXPECT_GT(ins["total_motions"].get<int>(), 10);  // it descended at least to the part
+  // The table's row.
+  EXPECT_EQ(ins["result"], "ok") << ins.dump();
+  EXPECT_EQ(ins["total_motions"], 53) << ins.dump();
+  EXPECT_EQ(ins["alignment_motions"], 1) << ins.dump();
+  EXPECT_EQ(ins["exploration_motions"], 22) << ins.dump();
+  EXPECT_EQ(ins["new_patterns"], 0) << ins.dump();
+  EXPECT_EQ(ins["kb_size"], 12) << ins.dump();
+  EXPECT_DOUBLE_EQ(ins["depth_mm"].get<double>(), 12.0) << ins.dump();
+  EXPECT_DOUBLE_EQ(ins["insertion_time_s"].get<double>(), 10.847) << ins.dump();
+  EXPECT_NEAR(ins["max_force_lb"].get<double>(), 7.41376543454831, 1e-9) << ins.dump();
+  EXPECT_NEAR(ins["mean_force_lb"].get<double>(), 0.39370757395528183, 1e-9) << ins.dump();
+  EXPECT_EQ(ins["comment"], "") << ins.dump();
   // The settle distribution (issue #12): one read per motion and the bias read, all ended
-  // early by the adaptive settle (rac.toml), none later than the fixed settle bound.
-  ASSERT_TRUE(ins.contains("settle")) << ins.dump();
-  const auto& settle = ins["settle"];
-  EXPECT_EQ(settle["reads"].get<int>(), ins["total_motions"].get<int>() + 1) << settle.dump();
-  EXPECT_EQ(settle["adaptive"].get<int>(), settle["reads"].get<int>()) << settle.dump();
-  EXPECT_GE(settle["min_ms"].get<double>(), 100.0) << "a read before a whole 100 ms span";
-  EXPECT_LE(settle["max_ms"].get<double>(), 532.0) << "beyond settle + window";
-  EXPECT_GT(j["alter"]["cycles"].get<int>(), 100);
-  EXPECT_EQ(j["alter"]["aborts"].get<int>(), 0);
-  EXPECT_GT(j["sampler"]["samples"].get<int>(), 1000);
-  EXPECT_TRUE(std::filesystem::exists(d / "traces" / "insertion-001.csv"));
-  EXPECT_NE(r.output.find("campaign circular-chamfered"), std::string::npos);
+  // early by the adaptive settle (rac.toml), at these simulated times.
+  const nlohmann::json settle = {{"reads", 54},     {"adaptive", 54},  {"fixed", 0},
+                                 {"timeout", 0},    {"shaved", 0},     {"min_ms", 100.0},
+                                 {"p10_ms", 121.0}, {"p50_ms", 150.0}, {"p90_ms", 163.0},
+                                 {"max_ms", 373.0}};
+  EXPECT_EQ(ins["settle"], settle) << ins["settle"].dump();
+  // The loops' counters on the simulated clock: 28 ms ALTER cycles and the 1 kHz simulated
+  // sampler over the insertion's 10.847 s, no late reply (lock-step charges no turnaround).
+  EXPECT_EQ(j["alter"]["cycles"], 388) << j["alter"].dump();
+  EXPECT_EQ(j["alter"]["late"], 0);
+  EXPECT_EQ(j["alter"]["repeated"], 0);
+  EXPECT_EQ(j["alter"]["aborts"], 0);
+  EXPECT_TRUE(j["alter"]["turnaround_us"].is_null());
+  EXPECT_EQ(j["sampler"]["samples"], 10847) << j["sampler"].dump();
+  EXPECT_EQ(j["sampler"]["overruns"], 0);
+  EXPECT_TRUE(j["faults"].empty()) << j["faults"].dump();
+  // One trace row per confirmed motion, after its header.
+  std::ifstream trace(d / "traces" / "insertion-001.csv");
+  int rows = 0;
+  for (std::string line; std::getline(trace, line);) ++rows;
+  EXPECT_EQ(rows, 1 + 53);
+  EXPECT_NE(r.output.find("insertion 1/1: ok, 53 motions (1 alignment), 0 new patterns"),
+            std::string::npos)
+      << r.output;
+}
+
+// Two runs of the same campaign give the same report, bar what is measured in real time: the
+// second insertion too (the campaign's reposition and reset between insertions).
+TEST(CampaignEndToEnd, TwoRunsOfACampaignGiveTheSameReport) {
+  rac::test::TempDir first;
+  rac::test::TempDir second;
+  for (const auto* d : {&first, &second}) {
+    const RacRun r = run_rac("campaign circular-chamfered --insertions 2 --profile rac --out " +
+                             d->path().string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+  }
+  const auto a = without_real_time(report(first));
+  const auto b = without_real_time(report(second));
+  ASSERT_EQ(a["insertions"].size(), 2u);
+  EXPECT_EQ(a["insertions"][1]["total_motions"], 60) << a["insertions"][1].dump();
+  EXPECT_EQ(a["insertions"], b["insertions"]) << nlohmann::json::diff(a, b).dump();
+  EXPECT_EQ(a["alter"], b["alter"]);
+  EXPECT_EQ(a["sampler"], b["sampler"]);
+  EXPECT_EQ(a["faults"], b["faults"]);
+  EXPECT_EQ(a["summary"], b["summary"]);
+  EXPECT_EQ(a, b) << nlohmann::json::diff(a, b).dump();
 }
 
 TEST(CampaignEndToEnd, ABadFaultSpecIsRejectedBeforeAnythingStarts) {
