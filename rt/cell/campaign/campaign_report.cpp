@@ -267,7 +267,15 @@ std::string to_json(const CampaignReport& r) {
                 {"aborts", r.alter.aborts},
                 {"near_misses", r.alter.near_misses},
                 {"host_budget_us", r.alter.host_budget_us},
-                {"turnaround_us", measured_latency_json(r.alter.turnaround, r.clock)}};
+                {"turnaround_us", measured_latency_json(r.alter.turnaround, r.clock)},
+                {"link",
+                 {{"rx_frames", r.alter.rx_frames},
+                  {"rx_garbage", r.alter.rx_garbage},
+                  {"rx_bad_check", r.alter.rx_bad_check},
+                  {"rx_bad_escape", r.alter.rx_bad_escape},
+                  {"rx_oversize", r.alter.rx_oversize},
+                  {"rx_truncated", r.alter.rx_truncated},
+                  {"bad_messages", r.alter.bad_messages}}}};
   j["sampler"] = {{"rate_hz", r.sampler.rate_hz},
                   {"samples", r.sampler.samples},
                   {"overruns", r.sampler.overruns},

@@ -68,6 +68,10 @@ struct AlterFigures {
   std::uint64_t cycles = 0, late = 0, repeated = 0, aborts = 0, near_misses = 0;
   double host_budget_us = 0;
   rt::LatencySummary turnaround;
+  // What the link absorbed, since start (report.json "alter.link"): the host's decoder of
+  // VAL's bytes, and frames whose data did not parse.
+  std::uint64_t rx_frames = 0, rx_garbage = 0, rx_bad_check = 0, rx_bad_escape = 0, rx_oversize = 0,
+                rx_truncated = 0, bad_messages = 0;
 };
 
 struct SamplerFigures {

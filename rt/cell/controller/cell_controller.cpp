@@ -845,7 +845,13 @@ void CellController::fill_figures(CampaignReport& report) {
   a.late = alter_->monitor().missed();
   a.host_budget_us = rt::to_micros(alter_->host_budget());
   a.turnaround = alter_->monitor().used().summary();
-  (void)status;
+  a.rx_frames = status.rx.frames;
+  a.rx_garbage = status.rx.garbage_bytes;
+  a.rx_bad_check = status.rx.bad_check;
+  a.rx_bad_escape = status.rx.bad_escape;
+  a.rx_oversize = status.rx.oversize;
+  a.rx_truncated = status.rx.truncated;
+  a.bad_messages = status.bad_messages;
   if (const auto* loop = sampler_thread_->loop()) {
     report.sampler.rate_hz = sampler_rate(config_.sensor, clock_);
     report.sampler.samples = loop->cycles();
