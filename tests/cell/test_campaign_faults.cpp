@@ -2,7 +2,9 @@
 // kind. Each runs a short campaign and checks the four things issue 7 asks of every fault:
 //  - the safe state was entered when the fault warrants it (or the link absorbed the fault
 //    and counted it);
-//  - the cause, as the report JSON and the event log name it;
+//  - the cause, as the report's structured fault records (docs/report.schema.json "faults":
+//    kind, cause, insertion, time, value, flags, injected) and its counters give it; the log's
+//    wording is for people and is not asserted here;
 //  - the knowledge base intact: the PKB file untouched, the saved EKB loads and holds the PKB
 //    plus exactly the patterns the report says were accepted;
 //  - a clean resume: the next insertion runs to a proper result, and every step VAL confirmed
@@ -46,25 +48,65 @@ void run_campaign(CampaignRun& run, const std::string& args,
   rac::test::faults::run_campaign(run, "circular-chamfered", args, config_dir);
 }
 
-// key=value pairs of the last event line that starts with `prefix` after its time stamp.
-std::map<std::string, long long> counters(const CampaignRun& run, const std::string& prefix) {
-  std::map<std::string, long long> kv;
-  std::string line;
-  for (const auto& e : run.events()) {
-    if (e.find(prefix) != std::string::npos) line = e;
-  }
-  std::istringstream words(
-      line.substr(line.find(prefix) == std::string::npos ? 0 : line.find(prefix)));
-  std::string w;
-  while (words >> w) {
-    const auto eq = w.find('=');
-    if (eq != std::string::npos) kv[w.substr(0, eq)] = std::atoll(w.c_str() + eq + 1);
-  }
-  return kv;
+// What the host's link absorbed (report.json "alter.link": its decoder of VAL's bytes).
+const json& link_counters(const CampaignRun& run) { return run.report.at("alter").at("link"); }
+
+// The one fault_injected record of `kind` (as --inject spells it): sent in insertion
+// `insertion` and marked injected. Returns it (null when missing or not one).
+json expect_injected(const CampaignRun& run, const std::string& kind, int insertion) {
+  const auto sent = run.faults("fault_injected", kind);
+  EXPECT_EQ(sent.size(), 1u) << run.all_events();
+  if (sent.size() != 1) return nullptr;
+  EXPECT_EQ(sent[0].at("insertion"), insertion) << sent[0];
+  EXPECT_EQ(sent[0].at("injected"), true) << sent[0];
+  EXPECT_EQ(run.count_faults("injection_refused"), 0) << run.all_events();
+  return sent[0];
 }
 
-std::map<std::string, long long> link_counters(const CampaignRun& run) {
-  return counters(run, "link counters:");
+// VAL repeated exactly one request, the one the fault cost, in insertion 1: its link record
+// (attributed to the injected fault), the host's counter and VAL's own.
+void expect_one_repeat(const CampaignRun& run) {
+  const auto repeats = run.faults("link_event", "repeated_request");
+  ASSERT_EQ(repeats.size(), 1u) << run.all_events();
+  EXPECT_EQ(repeats[0].at("insertion"), 1) << repeats[0];
+  EXPECT_EQ(repeats[0].at("injected"), true) << repeats[0];
+  EXPECT_EQ(run.report.at("alter").at("repeated").get<int>(), 1);
+  EXPECT_EQ(simulator_status(run).at("repeats"), 1);
+}
+
+// Why the machine, not the code, decided a real-clock run; "" when it did not. Judged on the
+// run itself, from both ends of the link:
+//  - VAL started cycles late: its own thread was kept from its CPU (VAL's late_starts);
+//  - VAL saw more late replies than the host measured past its budget: the host answered in
+//    time and the transport (the pty's kernel worker, SCHED_OTHER) held the replies;
+//  - the host measured a late reply nobody staged while its ALTER thread ran without
+//    SCHED_FIFO (report rt.sched_fifo false): a loaded machine's scheduler, not the code.
+// An unstaged late reply the host measured with SCHED_FIFO is the code's: not excused.
+std::string machine_stalled(const CampaignRun& run) {
+  auto val = simulator_status(run);
+  const long long host_late = run.report.at("alter").at("late").get<long long>();
+  int unstaged = 0;
+  double worst_ms = 0;
+  for (const auto& f : run.faults("link_event", "late_reply")) {
+    if (f.at("injected") == true) continue;
+    ++unstaged;
+    worst_ms = std::max(worst_ms, f.at("value").is_number() ? f.at("value").get<double>() : 0.0);
+  }
+  std::ostringstream why;
+  if (val["late_starts"] > 0) {
+    why << "the simulated VAL started " << val["late_starts"] << " cycles late (its thread waited "
+        << "for a CPU; its lag up to " << val["sim_lag_max_us"] << " us); ";
+  }
+  if (val["late"] > host_late) {
+    why << "VAL saw " << val["late"] << " late replies where the host measured " << host_late
+        << " past its budget: the transport held replies sent in time (up to "
+        << val["late_delay_max_us"] << " us beyond the wire); ";
+  }
+  if (unstaged > 0 && run.report.at("rt").at("sched_fifo") == false) {
+    why << "the host's ALTER thread ran without SCHED_FIFO and replied late " << unstaged
+        << " times nobody staged (up to " << worst_ms << " ms); ";
+  }
+  return why.str();
 }
 
 // A result the procedure reaches on its own (not a safe state).
@@ -161,23 +203,28 @@ void expect_absorbed(const CampaignRun& run) {
   expect_knowledge_base_intact(run);
 }
 
-// A fault that warrants the safe state hit insertion 1: it stopped with `result`, the event
-// log names one of `causes`, and after the campaign's reposition and reset insertion 2 ran cleanly.
-void expect_safe_stop_then_resume(const CampaignRun& run, const std::string& result,
+// A fault that warrants the safe state (injected as `injection`) hit insertion 1: it stopped
+// with `result`; the report's one safety trip is in insertion 1 with one of `causes`,
+// attributed to the injection and not before it was sent; and after the campaign's
+// reposition and reset insertion 2 ran cleanly.
+void expect_safe_stop_then_resume(const CampaignRun& run, const std::string& injection,
+                                  const std::string& result,
                                   const std::vector<std::string>& causes) {
   ASSERT_EQ(run.exit_code, 0) << run.output;
   ASSERT_EQ(run.report.at("insertions").size(), 2u);
   EXPECT_EQ(run.insertion(0).at("result"), result) << run.insertion(0).dump();
-  // The trip as the report records it: insertion 1, one of the causes, its log line.
-  bool named = false;
-  for (const auto& cause : causes) {
-    for (const auto& trip : run.faults("safety_trip", cause)) {
-      named = named || trip.at("insertion") == 1;
-      EXPECT_NE(trip.at("detail").get<std::string>().find("safe state"), std::string::npos) << trip;
-      EXPECT_NE(run.event(trip.at("detail").get<std::string>()), "") << "not in the log: " << trip;
-    }
+  const json sent = expect_injected(run, injection, 1);
+  const auto trips = run.faults("safety_trip");
+  ASSERT_EQ(trips.size(), 1u) << run.all_events();
+  const json& trip = trips[0];
+  EXPECT_NE(std::find(causes.begin(), causes.end(), trip.at("cause").get<std::string>()),
+            causes.end())
+      << trip;
+  EXPECT_EQ(trip.at("insertion"), 1) << trip;
+  EXPECT_EQ(trip.at("injected"), true) << trip;
+  if (sent.is_object()) {
+    EXPECT_GE(trip.at("time_s").get<double>(), sent.at("time_s").get<double>()) << trip;
   }
-  EXPECT_TRUE(named) << run.all_events();
   expect_exact_increments(run, 1);
   EXPECT_TRUE(proper(run.insertion(1))) << run.insertion(1).dump() << "\n" << run.all_events();
   EXPECT_GT(run.insertion(1).at("total_motions").get<int>(), 10);
@@ -196,38 +243,37 @@ TEST(CampaignFaults, AlterStallIsOneLateReplyThatVALRepeatsAndTheLinkSurvives) {
   rac::test::TempDir cfg;
   const auto config = config_with(
       cfg, {{"max_steps = 400", "max_steps = 6"}, {"stale_cycles = 40 ", "stale_cycles = 800 "}});
-  // Deadlines mean something only when the simulated VAL kept its own: a run in which it
-  // started cycles late (a machine too loaded for real time) is run again, twice at most.
-  std::unique_ptr<CampaignRun> attempt;
-  long long lag = 0;
-  long long transport_late = 0;
-  for (int i = 0; i < 3; ++i) {
-    attempt = std::make_unique<CampaignRun>();
-    run_campaign(*attempt, "--clock real --insertions 1 --inject alter-stall@cycle=40:35ms",
-                 config);
-    // ...or in which VAL saw more late replies than the one staged: the transport's (the
-    // pty's kernel worker on a loaded machine), reported by VAL with its delay.
-    const auto sim = simulator_status(*attempt);
-    lag = sim.count("late_starts") ? sim.at("late_starts") : 0;
-    transport_late = sim.count("late") ? sim.at("late") - 1 : 0;
-    if (lag == 0 && transport_late <= 0) break;
-  }
-  if (lag != 0) GTEST_SKIP() << "the simulated VAL started " << lag << " cycles late in every run";
-  if (transport_late > 0) {
-    GTEST_SKIP() << "the transport delayed " << transport_late << " more replies in every run";
-  }
-  const CampaignRun& run = *attempt;
+  CampaignRun run;
+  run_campaign(run, "--clock real --insertions 1 --inject alter-stall@cycle=40:35ms", config);
   ASSERT_EQ(run.exit_code, 0) << run.output;
+  ASSERT_TRUE(run.report.contains("alter")) << run.output;
+  // Deadlines mean something only when the machine kept them: this run, judged on its own.
+  if (const std::string why = machine_stalled(run); !why.empty()) {
+    GTEST_SKIP() << "the machine decided this run: " << why;
+  }
   const auto& alter = run.report.at("alter");
   EXPECT_EQ(run.report.at("clock"), "real");
-  EXPECT_GE(alter.at("late").get<int>(), 1);      // the host's monitor saw its own late reply
-  EXPECT_GE(alter.at("repeated").get<int>(), 1);  // VAL saw it too, and asked again
+  // The host's monitor saw its own late reply, the staged one and no other: request 40's
+  // turnaround is the 35 ms stall (and less than the two periods a streak would need).
+  const auto late = run.faults("link_event", "late_reply");
+  ASSERT_EQ(late.size(), 1u) << run.all_events();
+  EXPECT_EQ(late[0].at("insertion"), 1) << late[0];
+  EXPECT_EQ(late[0].at("injected"), true) << late[0];
+  const double turnaround_ms = late[0].at("value").get<double>();
+  EXPECT_GE(turnaround_ms, 35.0) << late[0];
+  EXPECT_LT(turnaround_ms, 2 * 28.0) << late[0];
+  EXPECT_EQ(alter.at("late").get<int>(), 1);
+  // VAL saw it too and asked again, for that reply: the repeat carries the same turnaround.
+  expect_one_repeat(run);
+  const json repeat = run.faults("link_event", "repeated_request").at(0);
+  EXPECT_DOUBLE_EQ(repeat.at("value").get<double>(), turnaround_ms) << repeat;
+  EXPECT_GE(repeat.at("time_s").get<double>(), late[0].at("time_s").get<double>()) << repeat;
+  // One late reply is not a streak: no abort, no safe state, and the insertion went on to its
+  // step limit.
   EXPECT_EQ(alter.at("aborts").get<int>(), 0);
-  EXPECT_NE(run.event("late reply: request"), "") << run.all_events();
-  EXPECT_NE(run.event("VAL repeated request"), "") << run.all_events();
-  EXPECT_EQ(run.event("ALTER abort"), "");
-  // One late reply is not a streak: no safe state, and the insertion went on to its step limit.
-  EXPECT_EQ(run.count_events(" safety alter"), 0) << run.all_events();
+  EXPECT_EQ(run.count_faults("link_event", "alter_abort"), 0) << run.all_events();
+  EXPECT_EQ(safety_trips(run), 0) << run.all_events();
+  EXPECT_EQ(simulator_status(run).at("aborts"), 0);
   EXPECT_EQ(run.insertion(0).at("result"), "timeout") << run.insertion(0).dump();
   EXPECT_EQ(run.insertion(0).at("total_motions").get<int>(), 6);
   expect_exact_increments(run, 1);
@@ -273,41 +319,50 @@ TEST(CampaignFaults, AlterSqueezeMakesOneReplyLateAndVALRepeatsIt) {
   CampaignRun run;
   run_campaign(run, "--insertions 1 --inject alter-squeeze@cycle=60:20ms");
   expect_absorbed(run);
-  EXPECT_NE(run.event("as VAL fault squeeze@+"), "") << run.all_events();
+  expect_injected(run, "alter-squeeze", 1);
   // 8 ms left for ~13 ms of wire: that one reply arrives late; VAL repeats the request once.
-  EXPECT_EQ(run.report.at("alter").at("repeated").get<int>(), 1);
-  EXPECT_EQ(link_counters(run).at("repeated"), 1);
+  expect_one_repeat(run);
+  EXPECT_EQ(simulator_status(run).at("late"), 1);
+  // The wire's fault, not the host's: lock-step charges no turnaround, the host was not late.
+  EXPECT_EQ(run.count_faults("link_event", "late_reply"), 0) << run.all_events();
+  EXPECT_EQ(run.faults("link_event", "repeated_request").at(0).at("value"), 0.0);
 }
 
 TEST(CampaignFaults, ACorruptFrameIsDroppedCountedAndItsRequestRepeated) {
   CampaignRun run;
   run_campaign(run, "--insertions 1 --inject frame-corrupt@cycle=60");
   expect_absorbed(run);
-  EXPECT_NE(run.event("as VAL fault badcheck@+"), "") << run.all_events();
-  const auto link = link_counters(run);
-  EXPECT_EQ(link.at("rx_bad_check"), 1);  // the host's decoder refused exactly that frame
-  EXPECT_EQ(link.at("repeated"), 1);      // no reply to it: VAL asked again
-  EXPECT_EQ(run.report.at("alter").at("repeated").get<int>(), 1);
+  expect_injected(run, "frame-corrupt", 1);
+  const json& link = link_counters(run);
+  EXPECT_EQ(link.at("rx_bad_check"), 1) << link;  // the host's decoder refused exactly that frame
+  EXPECT_EQ(link.at("rx_garbage"), 0) << link;
+  EXPECT_EQ(link.at("bad_messages"), 0) << link;
+  expect_one_repeat(run);  // no reply to it: VAL asked again
 }
 
 TEST(CampaignFaults, GarbageBeforeARequestIsSkippedWithoutCostingACycle) {
   CampaignRun run;
   run_campaign(run, "--insertions 1 --inject garbage@cycle=60");
   expect_absorbed(run);
-  EXPECT_NE(run.event("as VAL fault garbage@+"), "") << run.all_events();
-  const auto link = link_counters(run);
-  EXPECT_GE(link.at("rx_garbage"), 64);  // the 64 bytes of line noise, skipped and counted
-  EXPECT_EQ(link.at("rx_bad_check"), 0);
-  EXPECT_EQ(link.at("repeated"), 0);  // the request behind it was answered in time
+  expect_injected(run, "garbage", 1);
+  const json& link = link_counters(run);
+  EXPECT_GE(link.at("rx_garbage"), 64) << link;  // the 64 bytes of line noise, skipped, counted
+  EXPECT_EQ(link.at("rx_bad_check"), 0) << link;
+  EXPECT_EQ(link.at("bad_messages"), 0) << link;
+  // The request behind it was answered in time.
+  EXPECT_EQ(run.report.at("alter").at("repeated").get<int>(), 0);
+  EXPECT_EQ(run.count_faults("link_event"), 0) << run.all_events();
+  EXPECT_EQ(simulator_status(run).at("repeats"), 0);
 }
 
 TEST(CampaignFaults, ADroppedRequestIsRepeatedByVALAndIsNotSilence) {
   CampaignRun run;
   run_campaign(run, "--insertions 1 --inject drop-request@cycle=60");
   expect_absorbed(run);
-  EXPECT_NE(run.event("as VAL fault drop@+"), "") << run.all_events();
-  EXPECT_EQ(link_counters(run).at("repeated"), 1);  // the next request repeats the lost one
-  EXPECT_EQ(run.event("VAL silent"), "");           // a 2-period gap is not silence
+  expect_injected(run, "drop-request", 1);
+  expect_one_repeat(run);  // the next request repeats the lost one
+  // A 2-period gap is not silence: no lost link.
+  EXPECT_EQ(run.count_faults("link_event", "link_lost"), 0) << run.all_events();
 }
 
 // ---- ALTER line faults that warrant the safe state ----
@@ -317,16 +372,18 @@ TEST(CampaignFaults, ALineBreakStopsTheInsertionSafelyAndTheCellStaysStopped) {
   run_campaign(run, "--insertions 2 --inject line-break@insertion=1,step=5");
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_EQ(run.insertion(0).at("result"), "alter_abort") << run.insertion(0).dump();
-  EXPECT_NE(run.event("as VAL fault break@+1"), "") << run.all_events();
-  EXPECT_NE(run.event("ALTER line broken"), "") << run.all_events();
+  const json sent = expect_injected(run, "line-break", 1);
   const auto trips = run.faults("safety_trip", "alter_abort");
   ASSERT_EQ(trips.size(), 1u) << run.all_events();
   EXPECT_EQ(trips[0].at("insertion"), 1) << trips[0];
   EXPECT_EQ(trips[0].at("injected"), true) << trips[0];  // the break was injected this session
   const auto link = run.faults("link_event", "link_lost");
-  ASSERT_FALSE(link.empty()) << run.all_events();
-  EXPECT_NE(link[0].at("detail").get<std::string>().find("ALTER line broken"), std::string::npos);
-  EXPECT_EQ(run.count_faults("fault_injected", "line-break"), 1) << run.all_events();
+  ASSERT_EQ(link.size(), 1u) << run.all_events();
+  EXPECT_EQ(link[0].at("insertion"), 1) << link[0];
+  EXPECT_EQ(link[0].at("injected"), true) << link[0];
+  if (sent.is_object()) {
+    EXPECT_GE(link[0].at("time_s").get<double>(), sent.at("time_s").get<double>()) << link[0];
+  }
   EXPECT_GE(run.insertion(0).at("total_motions").get<int>(), 4);
   expect_exact_increments(run, 1);
   // The line cannot come back by itself: the operator's reset must refuse, and the second
@@ -336,7 +393,9 @@ TEST(CampaignFaults, ALineBreakStopsTheInsertionSafelyAndTheCellStaysStopped) {
   EXPECT_NE(
       run.insertion(1).at("comment").get<std::string>().find("could not leave its safe state"),
       std::string::npos)
-      << run.insertion(1).dump();
+      << run.insertion(1).dump();  // the table's comment column
+  EXPECT_EQ(simulator_status(run).at("sessions"), 1) << "VAL saw no second ALTER session";
+  EXPECT_EQ(safety_trips(run), 1) << run.all_events();
   expect_knowledge_base_intact(run);
 }
 
@@ -345,13 +404,14 @@ TEST(CampaignFaults, ASilentValStopsTheInsertionAndTheNextSessionRunsCleanly) {
   run_campaign(run, "--insertions 2 --inject val-silent@insertion=1,step=5");
   // The scheduler's silence timer (2.5 periods) raises the link fault; should the worker's
   // confirmation timeout (10 periods) see it first, the cause is the lost link.
-  expect_safe_stop_then_resume(run, "alter_abort", {"alter_abort", "link_lost"});
-  EXPECT_NE(run.event("as VAL fault silent@+1"), "") << run.all_events();
-  EXPECT_EQ(run.count_faults("safety_trip"), 1) << run.all_events();
+  expect_safe_stop_then_resume(run, "val-silent", "alter_abort", {"alter_abort", "link_lost"});
   // VAL's silence belonged to that session (the controller cleared VAL's fault plan): the
-  // second session started and stayed out of the safe state to its end.
-  EXPECT_EQ(run.count_events("ALTER started"), 2) << run.all_events();
-  EXPECT_LE(run.count_events("VAL silent"), 1) << run.all_events();
+  // second session started (VAL counts two handshakes) and stayed out of the safe state to
+  // its end (the one trip above; no lost link after insertion 1).
+  EXPECT_EQ(simulator_status(run).at("sessions"), 2);
+  const auto lost = run.faults("link_event", "link_lost");
+  EXPECT_LE(lost.size(), 1u) << run.all_events();
+  for (const auto& f : lost) EXPECT_EQ(f.at("insertion"), 1) << f;
 }
 
 // ---- JR3 faults (cellsim's SENSOR command) ----
@@ -359,13 +419,9 @@ TEST(CampaignFaults, ASilentValStopsTheInsertionAndTheNextSessionRunsCleanly) {
 TEST(CampaignFaults, AFrozenSensorIsASensorFaultAndTheCellResumesAfterIt) {
   CampaignRun run;
   run_campaign(run, "--insertions 2 --inject sensor-freeze@insertion=1,step=5:200ms");
-  EXPECT_NE(run.event("as sensor fault SENSOR FREEZE 200.000"), "") << run.all_events();
-  EXPECT_EQ(run.count_faults("injection_refused"), 0) << run.all_events();
-  const auto sent = run.faults("fault_injected", "sensor-freeze");
-  ASSERT_EQ(sent.size(), 1u) << run.all_events();
-  EXPECT_EQ(sent[0].at("insertion"), 1);
-  EXPECT_EQ(sent[0].at("injected"), true);
-  expect_safe_stop_then_resume(run, "sensor_fault", {"sensor_fault"});
+  const json sent = expect_injected(run, "sensor-freeze", 1);
+  ASSERT_TRUE(sent.is_object());
+  expect_safe_stop_then_resume(run, "sensor-freeze", "sensor_fault", {"sensor_fault"});
   // Latched, the cause trips again every sampler cycle until the reset: it is recorded once,
   // in insertion 1, with its flags in words (the counter that stopped) and as injected.
   ASSERT_EQ(run.count_faults("safety_trip"), 1) << run.all_events();
@@ -376,13 +432,11 @@ TEST(CampaignFaults, AFrozenSensorIsASensorFaultAndTheCellResumesAfterIt) {
   EXPECT_EQ(std::count(flags.begin(), flags.end(), "stale"), 1) << trip;
   EXPECT_EQ(std::count(flags.begin(), flags.end(), "count1_stopped"), 1) << trip;
   EXPECT_EQ(std::count(flags.begin(), flags.end(), "sensor_fault_latched"), 1) << trip;
-  EXPECT_GE(trip.at("time_s").get<double>(), sent[0].at("time_s").get<double>()) << trip;
-  EXPECT_TRUE(trip.at("value").is_null()) << trip;
-  // The line people read says the same.
-  const std::string line = trip.at("detail").get<std::string>();
-  EXPECT_NE(line.find("stale (count1 stopped"), std::string::npos) << line;
-  EXPECT_NE(line.find("injected (SENSOR FREEZE 200.000)"), std::string::npos) << line;
-  EXPECT_EQ(run.event(" safety sensor_fault "), line) << "the log shows the record's detail";
+  EXPECT_EQ(std::count(flags.begin(), flags.end(), "saturated"), 0) << trip;
+  EXPECT_TRUE(trip.at("value").is_null()) << trip;  // a sensor trip's figure is its flags
+  // Soon after the freeze was sent: the stale time (rac.toml's stale_cycles, at the simulated
+  // sampler's rate) is a few milliseconds of simulated time.
+  EXPECT_LE(trip.at("time_s").get<double>() - sent.at("time_s").get<double>(), 0.05) << trip;
   const int motions = run.insertion(0).at("total_motions").get<int>();
   EXPECT_GE(motions, 4);  // it stopped at the fault, not before...
   EXPECT_LE(motions, 5);  // ...and at once (the step in flight at most)
@@ -391,19 +445,17 @@ TEST(CampaignFaults, AFrozenSensorIsASensorFaultAndTheCellResumesAfterIt) {
 TEST(CampaignFaults, ASaturatedChannelIsReportedAsASensorFaultNotAForceLimit) {
   CampaignRun run;
   run_campaign(run, "--insertions 2 --inject saturate@insertion=1,step=5:fz");
-  EXPECT_NE(run.event("as sensor fault SENSOR SATURATE fz 100"), "") << run.all_events();
-  EXPECT_EQ(run.count_faults("injection_refused"), 0) << run.all_events();
-  expect_safe_stop_then_resume(run, "sensor_fault", {"sensor_fault"});
+  expect_safe_stop_then_resume(run, "saturate", "sensor_fault", {"sensor_fault"});
   // The rail reads ~100 lb: not a force, so no second, wrong cause.
   EXPECT_EQ(run.count_faults("safety_trip", "force_limit"), 0) << run.all_events();
   ASSERT_EQ(run.count_faults("safety_trip"), 1) << run.all_events();
   const json trip = run.faults("safety_trip", "sensor_fault").at(0);
   const auto flags = trip.at("flags").get<std::vector<std::string>>();
   EXPECT_EQ(std::count(flags.begin(), flags.end(), "saturated"), 1) << trip;
+  EXPECT_EQ(std::count(flags.begin(), flags.end(), "stale"), 0) << trip;
+  EXPECT_EQ(std::count(flags.begin(), flags.end(), "sensor_fault_latched"), 1) << trip;
   EXPECT_EQ(trip.at("injected"), true) << trip;
-  EXPECT_NE(trip.at("detail").get<std::string>().find("injected (SENSOR SATURATE fz 100)"),
-            std::string::npos)
-      << trip;
+  EXPECT_TRUE(trip.at("value").is_null()) << trip;
   EXPECT_LE(run.insertion(0).at("total_motions").get<int>(), 5);
 }
 
@@ -411,10 +463,10 @@ TEST(CampaignFaults, DriftIsReportedByTheNextBiasAndNeedsNoSafeState) {
   CampaignRun run;
   run_campaign(run, "--insertions 2 --inject drift@insertion=2:2lb");
   ASSERT_EQ(run.exit_code, 0) << run.output;
-  EXPECT_NE(run.event("inject drift@insertion=2:2lb as sensor fault SENSOR DRIFT 2.0000 fz"), "")
-      << run.all_events();
+  expect_injected(run, "drift", 2);
   EXPECT_EQ(run.insertion(0).at("comment").get<std::string>().find("bias moved"), std::string::npos)
       << run.insertion(0).dump();
+  // The bias's move is reported in the table's comment column (the report has no field for it).
   const std::string comment = run.insertion(1).at("comment").get<std::string>();
   const auto at = comment.find("bias moved ");
   ASSERT_NE(at, std::string::npos) << run.insertion(1).dump();
@@ -442,7 +494,7 @@ TEST(CampaignFaults, AnNncStallDelaysOneStepAndTheInsertionGoesOn) {
   CampaignRun run;
   run_campaign(run, "--insertions 1 --inject nnc-stall@insertion=1,step=2:100ms");
   ASSERT_EQ(run.exit_code, 0) << run.output;
-  EXPECT_NE(run.event("inject nnc-stall@insertion=1,step=2:100ms"), "") << run.all_events();
+  expect_injected(run, "nnc-stall", 1);
   // The ALTER scheduler sends zero increments while the worker stalls: nothing to stop.
   EXPECT_EQ(safety_trips(run), 0) << run.all_events();
   EXPECT_EQ(run.report.at("alter").at("aborts").get<int>(), 0);
