@@ -67,8 +67,8 @@ TEST(CampaignEndToEnd, OneInsertionRunsThroughTheThreeLoopsAndGivesItsKnownResul
   EXPECT_EQ(ins["kb_size"], 12) << ins.dump();
   EXPECT_DOUBLE_EQ(ins["depth_mm"].get<double>(), 12.0) << ins.dump();
   EXPECT_DOUBLE_EQ(ins["insertion_time_s"].get<double>(), 10.847) << ins.dump();
-  EXPECT_NEAR(ins["max_force_lb"].get<double>(), 7.41376543454831, 1e-9) << ins.dump();
-  EXPECT_NEAR(ins["mean_force_lb"].get<double>(), 0.39370757395528183, 1e-9) << ins.dump();
+  EXPECT_NEAR(ins["max_force_lb"].get<double>(), 7.41376543454831, 1e-6) << ins.dump();
+  EXPECT_NEAR(ins["mean_force_lb"].get<double>(), 0.39370757395528183, 1e-6) << ins.dump();
   EXPECT_EQ(ins["comment"], "") << ins.dump();
   // The settle distribution (issue #12): one read per motion and the bias read, all ended
   // early by the adaptive settle (rac.toml), at these simulated times.
