@@ -81,7 +81,9 @@ void expect_one_repeat(const CampaignRun& run) {
 //    time and the transport (the pty's kernel worker, SCHED_OTHER) held the replies;
 //  - the host measured a late reply nobody staged while its ALTER thread ran without
 //    SCHED_FIFO (report rt.sched_fifo false): a loaded machine's scheduler, not the code.
-// An unstaged late reply the host measured with SCHED_FIFO is the code's: not excused.
+// An unstaged late reply the host measured with SCHED_FIFO is the code's: not excused. (The
+// host's turnaround runs from the request's last byte read to the reply's last byte written,
+// so its wake-up is not in it; under SCHED_FIFO only its own work and waits are.)
 std::string machine_stalled(const CampaignRun& run) {
   auto val = simulator_status(run);
   const long long host_late = run.report.at("alter").at("late").get<long long>();
@@ -289,22 +291,16 @@ TEST(CampaignRealClock, ThreeInsertionsOnTheRealClockAllSucceedWithNoSafetyTrip)
   ASSERT_EQ(run.exit_code, 0) << run.output;
   ASSERT_EQ(run.report.at("clock"), "real");
   const auto& alter = run.report.at("alter");
-  // The host's own ALTER thread missing its budget is the machine's doing on a kernel without
-  // PREEMPT_RT (the host's monitor, not VAL, says so): not what this test is about.
-  if (alter.at("late").get<int>() > 0) {
-    GTEST_SKIP() << "the host's ALTER thread itself replied late " << alter.at("late").get<int>()
-                 << " times (machine stalled; turnaround " << alter.at("turnaround_us").dump()
-                 << ")";
+  // VAL's own lateness is not charged; VAL held up, or replies the host sent in time held in
+  // the pty's kernel worker (SCHED_OTHER) on a loaded machine, are the machine's: say so
+  // rather than fail on its account. A late reply the host measured under SCHED_FIFO is not.
+  if (const std::string why = machine_stalled(run); !why.empty()) {
+    GTEST_SKIP() << "the machine decided this run: " << why << "(host turnaround max "
+                 << alter.at("turnaround_us").at("max") << " us)";
   }
-  // VAL's own lateness is not charged; a reply the host sent in time that reached VAL late
-  // waited in the pty's kernel worker (SCHED_OTHER) on a loaded machine: the transport's delay,
-  // reported by VAL with its size. Say so rather than fail on the machine's account.
   const auto sim = simulator_status(run);
-  if (sim.at("late") > 0) {
-    GTEST_SKIP() << "the transport delayed " << sim.at("late") << " replies the host sent in time "
-                 << "(up to " << sim.at("late_delay_max_us") << " us beyond the wire; host "
-                 << "turnaround max " << alter.at("turnaround_us").at("max") << " us)";
-  }
+  EXPECT_EQ(alter.at("late").get<int>(), 0) << run.all_events();
+  EXPECT_EQ(sim.at("late"), 0) << run.all_events();
   EXPECT_EQ(run.count_faults("safety_trip"), 0) << run.all_events();
   EXPECT_EQ(alter.at("aborts").get<int>(), 0) << run.all_events();
   EXPECT_EQ(alter.at("repeated").get<int>(), 0) << run.all_events();
