@@ -27,6 +27,7 @@ add_library(rac_cell STATIC
   faults/inject_spec.cpp
   safety/motion_envelope.cpp
   safety/safety.cpp
+  safety/safety_table.cpp
 )
 target_include_directories(rac_cell PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(rac_cell PUBLIC rac_rt_core rac_io rac_config

@@ -1,5 +1,5 @@
 rac_add_gtest(rac_test_cell_units
-  SOURCES test_safety.cpp test_inject_spec.cpp test_campaign_plan.cpp test_campaign_report.cpp
+  SOURCES test_safety.cpp test_safety_table.cpp test_inject_spec.cpp test_campaign_plan.cpp test_campaign_report.cpp
           test_rac_config.cpp test_learning_guards.cpp test_oscillation_detector.cpp
           test_motion_envelope.cpp test_inject_spec_count.cpp test_strict_config.cpp
           test_kb_paths.cpp

@@ -4,14 +4,10 @@
 #include <cstdio>
 
 #include "rt/cell/controller/cell_controller.hpp"
-#include "rt/cell/safety/safety.hpp"
+#include "rt/cell/safety/safety_table.hpp"
 
 namespace rac::cell {
 namespace {
-
-bool active(std::uint32_t mask, SafetyCause cause) noexcept {
-  return (mask & (1u << static_cast<unsigned>(cause))) != 0;
-}
 
 // The unit words carry no blank, so every field stays one key=value word.
 const char* unit_word(const char* unit) noexcept {
@@ -29,16 +25,7 @@ std::string_view robot_mode(std::string_view running_job) noexcept {
 }
 
 std::string_view safety_status(std::uint32_t mask) noexcept {
-  using C = SafetyCause;
-  if (active(mask, C::kEmergencyStop)) return "EMERGENCY_STOP";
-  if (active(mask, C::kValEStop)) return "VAL_EMERGENCY_STOP";
-  for (C fault : {C::kSensorFault, C::kAlterAbort, C::kAlterNearMisses, C::kLinkLost,
-                  C::kKnowledgeBaseError}) {
-    if (active(mask, fault)) return "FAULT";
-  }
-  if (active(mask, C::kForceLimit) || active(mask, C::kMotionEnvelope)) return "PROTECTIVE_STOP";
-  if (active(mask, C::kOperatorStop)) return "OPERATOR_STOP";
-  return mask == 0 ? "NORMAL" : "FAULT";  // a cause this table does not know is a fault
+  return to_string(safety_status_of(mask));  // each cause's word is its safety table row's
 }
 
 std::string format_wrench(const WrenchSample& s, DisplayUnits units) {

@@ -11,6 +11,7 @@
 #include "rt/cell/controller/fault_records.hpp"
 #include "rt/cell/controller/supervisor_contact_probe.hpp"
 #include "rt/cell/insertion/insertion_procedure.hpp"
+#include "rt/cell/safety/safety_table.hpp"
 #include "rt/core/realtime_thread.hpp"
 #include "rt/core/sim_clock.hpp"
 #include "rt/core/thread_placement.hpp"
@@ -754,24 +755,14 @@ Safety::ResetResult CellController::reset(bool acknowledge_estop) {
   const bool line_ok = link.state != LinkState::kLineBroken;
   alter_->clear_fault();
   const WrenchSample latest = settle_sensor_for_reset();
-  return safety_.reset([&](SafetyCause c) {
-    switch (c) {
-      case SafetyCause::kForceLimit:
-        return !latest.has(sample_flag::kOverForceNow);
-      case SafetyCause::kSensorFault:
-        return !latest.has(sample_flag::kStale) && !latest.has(sample_flag::kDspError) &&
-               !latest.has(sample_flag::kSaturated);
-      case SafetyCause::kAlterAbort:
-      case SafetyCause::kAlterNearMisses:
-        return line_ok && !alter_->fault();
-      case SafetyCause::kLinkLost:
-        return line_ok;
-      case SafetyCause::kEmergencyStop:
-        return acknowledge_estop;
-      default:
-        return true;  // operator stop/e-stop and KB errors: the operator's reset clears them
-    }
-  });
+  ClearFacts facts;  // what each cause's safety table row asks of the reset
+  facts.force_below_limit = !latest.has(sample_flag::kOverForceNow);
+  facts.sensor_healthy = !latest.has(sample_flag::kStale) && !latest.has(sample_flag::kDspError) &&
+                         !latest.has(sample_flag::kSaturated);
+  facts.line_whole = line_ok;
+  facts.link_fault_cleared = !alter_->fault();
+  facts.estop_acknowledged = acknowledge_estop;
+  return safety_.reset([&](SafetyCause c) { return condition_gone(c, facts); });
 }
 
 void CellController::inject(const InjectSpec& spec) {

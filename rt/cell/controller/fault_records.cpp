@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "io/val/alter_messages.hpp"
+#include "rt/cell/safety/safety_table.hpp"
 #include "rt/cell/sampler/wrench_sample.hpp"
 
 namespace rac::cell {
@@ -54,8 +55,7 @@ std::optional<double> link_value(const LinkEvent& e) {
 }  // namespace
 
 bool alter_side(SafetyCause cause) noexcept {
-  return cause == SafetyCause::kAlterAbort || cause == SafetyCause::kAlterNearMisses ||
-         cause == SafetyCause::kLinkLost || cause == SafetyCause::kValEStop;
+  return cause < SafetyCause::kCount && row(cause).alter_side;  // the safety table's column
 }
 
 FaultRecord safety_trip_record(const SafetyEvent& trip, bool injected,

@@ -1,12 +1,9 @@
 #include "rt/cell/controller/sampler_thread.hpp"
 
+#include "rt/cell/safety/safety_table.hpp"
 #include "rt/core/sim_clock.hpp"
 
 namespace rac::cell {
-namespace {
-// Operator stop holds the procedure between steps; it does not cut the increment in flight.
-constexpr std::uint32_t kHoldOnly = 1u << static_cast<unsigned>(SafetyCause::kOperatorStop);
-}  // namespace
 
 SamplerThread::SamplerThread(Sampler& sampler, rt::Clock& clock, Safety& safety,
                              AlterScheduler* alter, double rate_hz)
@@ -34,30 +31,21 @@ void SamplerThread::stop() {
   thread_.join();
 }
 
-void SamplerThread::trip_alter_fault(rt::Nanos now) noexcept {
-  // Each kind of ALTER fault is its own cause: VAL's e-stop needs the operator, a near-miss
-  // streak is the host's lateness, any other abort (or silence, a broken line) the link's.
-  const std::uint8_t code = alter_->fault_abort_code();
-  SafetyCause cause = SafetyCause::kAlterAbort;
-  if (code == static_cast<std::uint8_t>(val::AbortCode::kEStop)) {
-    cause = SafetyCause::kValEStop;
-  } else if (code == 0 && alter_->near_miss_fault()) {
-    cause = SafetyCause::kAlterNearMisses;
-  }
-  if (!safety_.active(cause)) safety_.trip(cause, now, code);
-}
-
 void SamplerThread::cycle() noexcept {
   const WrenchSample& s = sampler_.step(loop_->cycle_start());
-  const rt::Nanos now = loop_->cycle_start();
-  if (s.has(sample_flag::kOverForceLimit)) {
-    safety_.trip(SafetyCause::kForceLimit, now, s.wrench().cwiseAbs().maxCoeff());
-  }
-  if (s.has(sample_flag::kSensorFault)) safety_.trip(SafetyCause::kSensorFault, now, s.flags);
+  CycleFacts facts;
+  facts.over_force_limit = s.has(sample_flag::kOverForceLimit);
+  if (facts.over_force_limit) facts.largest_component = s.wrench().cwiseAbs().maxCoeff();
+  facts.sensor_fault = s.has(sample_flag::kSensorFault);
+  facts.sample_flags = s.flags;
   if (alter_ != nullptr) {
-    if (alter_->fault()) trip_alter_fault(now);
-    alter_->set_safe_state((safety_.active_mask() & ~kHoldOnly) != 0);
+    facts.alter_fault = alter_->fault();
+    // After the fault flag: the scheduler publishes the fault's kind before the flag.
+    facts.abort_code = alter_->fault_abort_code();
+    facts.near_miss_streak = alter_->near_miss_fault();
   }
+  const SafeStateDemand demand = evaluate_cycle(safety_, facts, loop_->cycle_start());
+  if (alter_ != nullptr) alter_->set_safe_state(demand.zero_increments);
   const std::uint32_t reset = peak_reset_.load(std::memory_order_acquire);
   double peak = peak_.load(std::memory_order_relaxed);
   if (reset != peak_reset_seen_) {

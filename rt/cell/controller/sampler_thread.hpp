@@ -1,8 +1,10 @@
 #pragma once
-// The sampler's thread: the 8 kHz PeriodicLoop that runs Sampler::step() and connects what it
-// sees to Safety in the same cycle — a force or moment at its limit, a sensor fault — and
-// keeps the ALTER scheduler's safe state in step with Safety (zero increments within one
-// sampler cycle of any trip, 125 us, far inside one 28 ms ALTER period).
+// The sampler's thread: the 8 kHz PeriodicLoop that runs Sampler::step() and evaluates the
+// safety table (rt/cell/safety/safety_table.hpp, evaluate_cycle) once per cycle: it trips the
+// sample's causes (a force or moment at its limit, a sensor fault) and the ALTER link's (the
+// scheduler's fault flag), and keeps the ALTER scheduler's safe state what the active causes'
+// rows ask (zero increments within one sampler cycle of a trip, 125 us, far inside one 28 ms
+// ALTER period).
 //
 // It also keeps the largest |F| seen since the worker last asked (the force during a move:
 // the original only looked after it).
@@ -42,7 +44,6 @@ class SamplerThread {
 
  private:
   void cycle() noexcept;
-  void trip_alter_fault(rt::Nanos now) noexcept;
   Sampler& sampler_;
   rt::Clock& clock_;
   Safety& safety_;

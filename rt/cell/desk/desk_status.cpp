@@ -4,6 +4,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "rt/cell/safety/safety_table.hpp"
+
 namespace rac::cell::desk {
 namespace {
 
@@ -35,31 +37,9 @@ json status_fields(const std::string& line) {
 }  // namespace
 
 std::string cause_in_words(const SafetyEvent& e) {
-  switch (e.cause) {
-    case SafetyCause::kForceLimit:
-      return with_value("force limit reached (%.2f): stopped, reposition the peg", e.value);
-    case SafetyCause::kSensorFault:
-      return "sensor fault: the JR3 reading is stale, saturated or in error";
-    case SafetyCause::kAlterAbort:
-      return with_value("VAL aborted the ALTER link (error %.0f)", e.value);
-    case SafetyCause::kAlterNearMisses:
-      return "ALTER replies kept nearly missing the 28 ms deadline";
-    case SafetyCause::kLinkLost:
-      return "ALTER link lost: the serial line broke or VAL went silent";
-    case SafetyCause::kOperatorStop:
-      return "operator stop: holding after the step";
-    case SafetyCause::kEmergencyStop:
-      return "emergency stop: zero increments, NNC paused";
-    case SafetyCause::kKnowledgeBaseError:
-      return "knowledge base error: it could not be saved";
-    case SafetyCause::kMotionEnvelope:
-      return "motion envelope: the next increment would leave the workspace box, not sent";
-    case SafetyCause::kValEStop:
-      return "VAL emergency stop: the controller stopped the arm, the operator must reset";
-    case SafetyCause::kCount:
-      break;
-  }
-  return "unknown cause";
+  if (e.cause >= SafetyCause::kCount) return "unknown cause";
+  const std::string words(row(e.cause).words);  // the safety table's words for the operator
+  return words.find('%') == std::string::npos ? words : with_value(words.c_str(), e.value);
 }
 
 std::string status_message(CellController& cell) {

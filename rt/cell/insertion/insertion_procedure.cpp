@@ -8,6 +8,7 @@
 #include "rt/cell/insertion/contact_cues.hpp"
 #include "rt/cell/insertion/learning_guards.hpp"
 #include "rt/cell/insertion/oscillation_detector.hpp"
+#include "rt/cell/safety/safety_table.hpp"
 
 namespace rac::cell {
 namespace {
@@ -144,17 +145,7 @@ bool finish(Run& run, const std::string& result, const std::string& why = "") {
 }  // namespace
 
 std::string result_for(const Safety& safety) {
-  if (safety.active(SafetyCause::kValEStop)) return "val_estop";
-  if (safety.active(SafetyCause::kMotionEnvelope)) return "motion_envelope";
-  if (safety.active(SafetyCause::kForceLimit)) return "force_limit";
-  if (safety.active(SafetyCause::kSensorFault)) return "sensor_fault";
-  if (safety.active(SafetyCause::kAlterNearMisses) && !safety.active(SafetyCause::kAlterAbort)) {
-    return "alter_near_misses";
-  }
-  if (safety.active(SafetyCause::kAlterAbort) || safety.active(SafetyCause::kLinkLost)) {
-    return "alter_abort";
-  }
-  return "stopped";
+  return std::string(insertion_result(safety.active_mask()));  // the safety table's ranks
 }
 
 InsertionReport report_for(const InsertionPlan& plan, int index) {

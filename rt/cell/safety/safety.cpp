@@ -1,33 +1,11 @@
 #include "rt/cell/safety/safety.hpp"
 
+#include "rt/cell/safety/safety_table.hpp"
+
 namespace rac::cell {
 
 std::string_view to_string(SafetyCause cause) noexcept {
-  switch (cause) {
-    case SafetyCause::kForceLimit:
-      return "force_limit";
-    case SafetyCause::kSensorFault:
-      return "sensor_fault";
-    case SafetyCause::kAlterAbort:
-      return "alter_abort";
-    case SafetyCause::kAlterNearMisses:
-      return "alter_near_misses";
-    case SafetyCause::kLinkLost:
-      return "link_lost";
-    case SafetyCause::kOperatorStop:
-      return "operator_stop";
-    case SafetyCause::kEmergencyStop:
-      return "estop";
-    case SafetyCause::kKnowledgeBaseError:
-      return "knowledge_base_error";
-    case SafetyCause::kMotionEnvelope:
-      return "motion_envelope";
-    case SafetyCause::kValEStop:
-      return "val_estop";
-    case SafetyCause::kCount:
-      break;
-  }
-  return "unknown";
+  return cause < SafetyCause::kCount ? row(cause).name : std::string_view("unknown");
 }
 
 void Safety::trip(SafetyCause cause, rt::Nanos time, double value) noexcept {

@@ -4,14 +4,19 @@
 // Every condition that must stop the arm trips a cause here: the force or moment limit, a
 // sensor fault, an ALTER abort or near-miss streak, a broken or silent link, the operator's
 // stop or e-stop, an e-stop on VAL's side, a knowledge base error, a move that would leave
-// the motion envelope. While any cause is active the cell is in its safe
-// state: the ALTER scheduler sends zero increments (it polls motion_allowed() every cycle),
-// the NNC worker pauses, the drain thread logs the event with its cause and the console
-// tells the operator. No cause touches the knowledge base (the EKB is saved after every
-// accepted pattern, before the next motion), so none loses it.
+// the motion envelope. Who trips each, what it does, what clears it and what it is called
+// is one table, rt/cell/safety/safety_table.hpp. While any cause is active the cell is in
+// its safe state: the sampler thread evaluates the table every cycle (125 us) and sets the
+// ALTER scheduler's safe state from the active causes' rows (the scheduler itself never looks
+// at Safety: it reads its own safe-state flag when it prepares each reply); the NNC worker
+// sees motion_allowed() false before its next step and its motion port takes no new move;
+// the drain thread logs the event with its cause and the console tells the operator. No
+// cause touches the knowledge base (the EKB is saved after every accepted pattern, before
+// the next motion), so none loses it.
 //
 // Leaving the safe state is the operator's `reset`, and only for causes whose condition is
-// gone (reset() asks a CauseCheck for each one).
+// gone (reset() asks a CauseCheck for each one; CellController::reset answers from each
+// cause's row, condition_gone()).
 //
 // Thread rules: trip() is wait-free and allocation-free, callable from any thread including
 // the RT loops. motion_allowed()/active() likewise. reset() and the event reader are for the
