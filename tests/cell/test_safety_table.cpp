@@ -53,6 +53,8 @@ const Expected kExpected[] = {
    ClearWhen::kOperatorReset, "motion_envelope", "PROTECTIVE_STOP"},
   {C::kValEStop, "val_estop", TripSite::kAlterLink, SafeEffect::kZeroIncrementsNow,
    ClearWhen::kOperatorReset, "val_estop", "VAL_EMERGENCY_STOP"},
+  {C::kErrorRecovery, "error_recovery", TripSite::kInsertion, SafeEffect::kZeroIncrementsNow,
+   ClearWhen::kOperatorReset, "force_limit", "PROTECTIVE_STOP"},
 };
 // clang-format on
 static_assert(std::size(kExpected) == kSafetyCauseCount, "one expectation per cause");
@@ -211,6 +213,7 @@ TEST(SafetyTable, SeveralCausesGiveTheResultOfTheLowestRankAndTheMostSevereStatu
   EXPECT_EQ(insertion_result(bit(C::kForceLimit) | bit(C::kSensorFault)), "force_limit");
   EXPECT_EQ(insertion_result(bit(C::kValEStop) | bit(C::kMotionEnvelope)), "val_estop");
   EXPECT_EQ(insertion_result(bit(C::kOperatorStop) | bit(C::kLinkLost)), "alter_abort");
+  EXPECT_EQ(insertion_result(bit(C::kErrorRecovery) | bit(C::kSensorFault)), "force_limit");
   EXPECT_EQ(to_string(safety_status_of(0)), "NORMAL");
   EXPECT_EQ(to_string(safety_status_of(bit(C::kOperatorStop) | bit(C::kForceLimit))),
             "PROTECTIVE_STOP");

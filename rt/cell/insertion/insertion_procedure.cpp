@@ -280,7 +280,7 @@ InsertionReport run_insertion(ProcedureContext& ctx, const InsertionPlan& plan, 
     }
     if (outcome.selection.decision == nnc::Decision::kErrorRecovery) {
       // BRIEF: F >= F_limit: stop, alert, reposition.
-      ctx.safety.trip(SafetyCause::kForceLimit, ctx.clock.now(), outcome.selection.f_after);
+      ctx.safety.trip(SafetyCause::kErrorRecovery, ctx.clock.now(), outcome.selection.f_after);
       done = finish(run, "force_limit", "F reached the limit: reposition");
       break;
     }

@@ -45,6 +45,8 @@ enum class SafetyCause : std::uint8_t {
   kKnowledgeBaseError,  // the knowledge base could not be saved or is inconsistent
   kMotionEnvelope,      // a move would have left the workspace box around the start pose
   kValEStop,            // VAL aborted ALTER for an e-stop: the campaign ends, the operator acts
+  kErrorRecovery,       // the pattern-motion selection's F >= F_limit (the profile's norm):
+                        // stop, alert, reposition (BRIEF); not the sampler's per-component limit
   kCount
 };
 constexpr int kSafetyCauseCount = static_cast<int>(SafetyCause::kCount);

@@ -132,6 +132,11 @@ inline constexpr std::array<SafetyRow, kSafetyCauseCount> kSafetyTable{{
    SafeEffect::kZeroIncrementsNow, ClearWhen::kOperatorReset, "val_estop", 1,
    SafetyStatus::kValEmergencyStop, true,
    "VAL emergency stop: the controller stopped the arm, the operator must reset"},
+  {SafetyCause::kErrorRecovery, "error_recovery", TripSite::kInsertion,
+   "the selection's F = |wrench| after a move >= F_limit (the learning profile's): error recovery",
+   SafeEffect::kZeroIncrementsNow, ClearWhen::kOperatorReset, "force_limit", 3,
+   SafetyStatus::kProtectiveStop, false,
+   "error recovery: F reached the selection's limit (%.2f), reposition the peg"},
 }};
 // clang-format on
 
