@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -149,5 +150,42 @@ inline std::filesystem::path config_with(
   std::ofstream(dir / "rac.toml", std::ios::trunc) << toml;
   return dir;
 }
+
+// Why a real-clock run tells nothing about the host, or "" when it does: the simulated VAL
+// started cycles late (its CPU was taken), or it saw more late replies than the host itself
+// measured past its budget (the machine held a reply in the pty's transport, see
+// io/val/serial_line.hpp: the host answered in time).
+inline std::string machine_decided(const CampaignRun& run) {
+  auto val = simulator_status(run);
+  const long long starts = val["late_starts"];
+  const long long val_late = val["late"];
+  const long long host_late = run.report.at("alter").at("late").get<long long>();
+  if (starts == 0 && val_late <= host_late) return "";
+  return "VAL started " + std::to_string(starts) + " cycles late and saw " +
+         std::to_string(val_late) + " late replies where the host measured " +
+         std::to_string(host_late) + " past its budget (transport delay up to " +
+         std::to_string(val["late_delay_max_us"]) + " us)";
+}
+
+// alter-stall acts in real time. A run the machine decided (above) tells nothing about the
+// host: run again, twice at most, then skip saying why.
+inline std::unique_ptr<CampaignRun> real_clock_run(const std::string& injects, std::string& why) {
+  static rac::test::TempDir cfg;
+  static const auto config = config_with(
+      cfg, {{"max_steps = 400", "max_steps = 6"}, {"stale_cycles = 40 ", "stale_cycles = 800 "}});
+  for (int i = 0; i < 3; ++i) {
+    auto run = std::make_unique<CampaignRun>();
+    run_campaign(*run, "circular-chamfered", "--clock real --insertions 1 " + injects, config);
+    if (!run->report.contains("alter")) return run;  // the test's assertions say what failed
+    why = machine_decided(*run);
+    if (why.empty()) return run;
+  }
+  return nullptr;
+}
+
+#define RAC_REAL_CLOCK_RUN(run, injects)         \
+  std::string why;                               \
+  const auto run = real_clock_run(injects, why); \
+  if (!run) GTEST_SKIP() << "the machine decided all 3 runs; the last: " << why
 
 }  // namespace rac::test::faults

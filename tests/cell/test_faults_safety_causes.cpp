@@ -1,6 +1,7 @@
-// Issue 14 items 2 and 16, end to end (`rac campaign` against cellsim): a VAL e-stop is its own
-// safety cause that ends the campaign for the operator, and the motion envelope refuses a move
-// that would leave the box around the start pose, before it is sent.
+// Issue 14 items 2, 4 and 16 and issue 15, end to end (`rac campaign` against cellsim): a VAL
+// e-stop is its own safety cause that ends the campaign for the operator, a near-miss streak on
+// the ALTER deadline is its own cause (never alter_abort), and the motion envelope refuses a
+// move that would leave the box around the start pose, before it is sent.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -24,6 +25,23 @@ TEST(FaultsSafetyCauses, AValEStopIsItsOwnCauseAndEndsTheCampaignForTheOperator)
               std::string::npos)
         << run.insertion(i).dump();
   }
+}
+
+TEST(FaultsSafetyCauses, ANearMissStreakEndsTheInsertionWithItsOwnCause) {
+  // 11 ms of a ~15 ms host budget, three replies in a row: above the near-miss share (0.5),
+  // within the deadline, so VAL never aborts; the deadline monitor's streak is the host's.
+  RAC_REAL_CLOCK_RUN(run, "--inject alter-stall@cycle=40,count=3:11ms");
+  ASSERT_EQ(run->report.at("insertions").size(), 1u) << run->output;
+  EXPECT_GE(run->report.at("alter").at("near_misses").get<int>(), 2) << run->all_events();
+  EXPECT_EQ(run->report.at("alter").at("aborts").get<int>(), 0) << run->all_events();
+  EXPECT_EQ(run->result(0), "alter_near_misses") << run->insertion(0).dump() << run->all_events();
+  const auto trips = run->faults("safety_trip", "alter_near_misses");
+  ASSERT_EQ(trips.size(), 1u) << run->all_events();
+  EXPECT_EQ(trips[0].at("insertion"), 1) << trips[0];
+  EXPECT_GT(trips[0].at("time_s").get<double>(), 0) << trips[0];
+  EXPECT_EQ(run->count_faults("safety_trip", "alter_abort"), 0) << run->all_events();
+  EXPECT_EQ(run->count_faults("safety_trip"), 1) << "the streak alone tripped" << run->all_events();
+  EXPECT_EQ(run->count_faults("link_event", "alter_near_misses"), 1) << run->all_events();
 }
 
 // The arm's VAL pose (x, y) of every confirmed step in insertion `index`'s trace.

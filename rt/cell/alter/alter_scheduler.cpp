@@ -31,7 +31,8 @@ bool AlterScheduler::safe_state() const noexcept {
 }
 
 bool AlterScheduler::fault() const noexcept {
-  return fault_.load(std::memory_order_acquire) || monitor_.fault();
+  // The deadline monitor's fault counts once send_reply() has published its kind (below).
+  return fault_.load(std::memory_order_acquire);
 }
 
 void AlterScheduler::clear_fault() noexcept {
@@ -48,8 +49,7 @@ void AlterScheduler::stall_replies(rt::Nanos stall, std::uint64_t first,
   faults_.publish(planned_);
 }
 
-bool AlterScheduler::add_stall(rt::Nanos stall, std::uint64_t first,
-                               std::uint32_t count) noexcept {
+bool AlterScheduler::add_stall(rt::Nanos stall, std::uint64_t first, std::uint32_t count) noexcept {
   const std::uint64_t answered = answered_.load(std::memory_order_acquire);
   for (auto& w : planned_.stalls) {
     if (w.count == 0 || w.first + w.count <= answered + 1) {  // free, or passed
@@ -320,7 +320,8 @@ void AlterScheduler::send_reply(std::size_t request_bytes, rt::Nanos t_read) noe
   const HostFaultPlan& plan = faults_.read();
   rt::Nanos stall = 0;
   for (const auto& w : plan.stalls) {
-    if (w.count > 0 && cycle >= w.first && cycle < w.first + w.count) stall = std::max(stall, w.stall);
+    if (w.count > 0 && cycle >= w.first && cycle < w.first + w.count)
+      stall = std::max(stall, w.stall);
   }
   if (stall > 0) (void)clock_.sleep_until(t_read + stall);
   std::array<std::uint8_t, val::kMaxFramedMessage> out = reply_frame_;
@@ -350,8 +351,12 @@ void AlterScheduler::send_reply(std::size_t request_bytes, rt::Nanos t_read) noe
     emit(LinkEventKind::kLate, done, request_counter_, 0, done - t_read);
   if (!had_fault && monitor_.fault()) {
     // A streak that ends on a near-miss is the near-miss streak (VAL has not given up yet);
-    // one that ends on a late reply is VAL's own abort's business.
-    if (o == rt::DeadlineOutcome::kNearMiss) near_miss_fault_.store(true, std::memory_order_release);
+    // one that ends on a late reply is VAL's own abort's business. The kind is stored before
+    // the fault flag: the sampler thread reads the flag, then the kind, and names the cause
+    // from it (a flag seen first read as an abort with code 0, alter_abort).
+    if (o == rt::DeadlineOutcome::kNearMiss)
+      near_miss_fault_.store(true, std::memory_order_release);
+    fault_.store(true, std::memory_order_release);
     emit(LinkEventKind::kDeadlineFault, done, request_counter_, 0);
   }
 }

@@ -104,7 +104,8 @@ class AlterScheduler {
   [[nodiscard]] std::uint8_t fault_abort_code() const noexcept {
     return fault_abort_.load(std::memory_order_acquire);
   }
-  /// True when the present fault is the deadline monitor's near-miss streak.
+  /// True when the present fault is the deadline monitor's near-miss streak. Stored before
+  /// the fault flag, so a reader that saw fault() sees it (the safety table names the cause).
   [[nodiscard]] bool near_miss_fault() const noexcept {
     return near_miss_fault_.load(std::memory_order_acquire);
   }
@@ -185,8 +186,8 @@ class AlterScheduler {
 
   std::atomic<bool> external_safe_{false};
   std::atomic<bool> fault_{false};
-  std::atomic<std::uint8_t> fault_abort_{0};    // val::AbortCode of the fault's abort, 0: none
-  std::atomic<bool> near_miss_fault_{false};    // the fault is a near-miss streak
+  std::atomic<std::uint8_t> fault_abort_{0};  // val::AbortCode of the fault's abort, 0: none
+  std::atomic<bool> near_miss_fault_{false};  // the fault is a near-miss streak
   std::atomic<std::uint64_t> answered_{0};
   rt::Nanos last_turnaround_ = 0;  // the last reply's turnaround (ALTER thread) [ns]
   // This thread's own oversleep since the last request (its CPU stalled): not VAL's silence.
