@@ -283,13 +283,13 @@ void add_safety(console::CommandRegistry& reg, CellController& cell, console::Jo
   // each one's client is told (EVENT <topic> cancelled ...).
   reg.add_emergency("stop", "finish the present step, then hold (waiting jobs are cancelled)",
                     [&](const CommandCall&) {
-                      cell.safety().trip(SafetyCause::kOperatorStop, rt::real_clock().now());
+                      cell.safety().trip(SafetyCause::kOperatorStop, cell.clock().now());
                       (void)jobs.cancel_waiting("by the operator's stop");
                       return ok("holding after the present step");
                     });
   reg.add_emergency("estop", "safe state now: zero increments, NNC paused, jobs stopped",
                     [&](const CommandCall&) {
-                      cell.safety().trip(SafetyCause::kEmergencyStop, rt::real_clock().now());
+                      cell.safety().trip(SafetyCause::kEmergencyStop, cell.clock().now());
                       (void)jobs.cancel_waiting("by the operator's estop");
                       jobs.request_stop();
                       return ok("safe state");

@@ -151,7 +151,7 @@ int RunCommand::run() {
     cell.start();
     if (running.last_stop_was_unclean()) {
       // A restarted daemon never moves by itself: it holds until the operator's reset.
-      cell.safety().trip(SafetyCause::kOperatorStop, rt::real_clock().now());
+      cell.safety().trip(SafetyCause::kOperatorStop, cell.clock().now());
       std::cerr << "rac: the last daemon did not stop cleanly (" << out_dir_
                 << "/rac.running was left): holding in the safe state until the operator's reset"
                 << std::endl;

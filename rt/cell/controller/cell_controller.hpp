@@ -178,6 +178,8 @@ class CellController {
   void set_heartbeat(std::function<void()> beat) { heartbeat_ = std::move(beat); }
 
   Safety& safety() noexcept { return safety_; }
+  /// The cell's clock (simulated or real): every safety trip is stamped on it.
+  rt::Clock& clock() noexcept { return clock_; }
   nnc::NncController& nnc() noexcept { return *nnc_; }
   const CellProfile& profile() const noexcept { return profile_; }
   const RtStatus& rt_status() const noexcept { return rt_; }
