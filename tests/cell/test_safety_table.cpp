@@ -11,10 +11,12 @@
 #include <sstream>
 
 #include "io/val/alter_messages.hpp"
+#include "rt/cell/alter/alter_scheduler.hpp"
 #include "rt/cell/controller/alter_motion_port.hpp"
 #include "rt/cell/safety/safety_table.hpp"
 #include "tests/support/alloc_counter.hpp"
 #include "tests/support/temp_dir.hpp"
+#include "tests/val/scripted_val.hpp"
 
 namespace rac::cell {
 namespace {
@@ -205,6 +207,56 @@ TEST_P(SafetyTableRow, TripsAsItsRowSaysActsClearsAndIsNamedAsTheTableSays) {
 
 INSTANTIATE_TEST_SUITE_P(EveryCause, SafetyTableRow, ::testing::ValuesIn(kExpected),
                          [](const auto& info) { return std::string(info.param.name); });
+
+// The two effects where they act: the ALTER scheduler, given what the sampler thread sets
+// from the active rows (demand_of), against a scripted VAL over a real pty pair.
+class SafeEffectAtTheScheduler : public ::testing::Test {
+ protected:
+  static constexpr rt::Nanos kWait = 200 * rt::kNanosPerMilli;
+  SafeEffectAtTheScheduler()
+      : sched_({}, vals_.host_line(), rt::real_clock(), commands_, completions_, status_, nullptr) {
+    vals_.send(val::AlterStart{});
+    EXPECT_EQ(sched_.step(kWait), StepResult::kHandled);
+    (void)vals_.receive_as<val::Ack>();
+    EXPECT_TRUE(commands_.try_push({1, val::Increment{0.4, 0, 0, 0, 0, 0}}));  // the step's move
+  }
+  void set_from(SafetyCause cause) {  // as SamplerThread::cycle does
+    const SafeStateDemand d = demand_of(bit(cause));
+    sched_.set_safe_state(d.zero_increments);
+    sched_.set_hold_after_step(d.hold_after_step);
+  }
+  val::PathReply request(std::uint8_t seq, std::uint8_t last_applied) {
+    vals_.send(val::PathRequest{false, seq, last_applied, val::kStatusMoving, {}});
+    EXPECT_EQ(sched_.step(kWait), StepResult::kHandled);
+    return vals_.receive_as<val::PathReply>();
+  }
+  test::ScriptedVal vals_;
+  rt::SpscChannel<MotionCommand> commands_{4};
+  rt::SpscChannel<MotionCompletion> completions_{4};
+  rt::Mailbox<LinkStatus> status_;
+  AlterScheduler sched_;
+};
+
+TEST_F(SafeEffectAtTheScheduler, ZeroIncrementsNowKeepsTheStepsMoveBack) {
+  set_from(C::kEmergencyStop);
+  const val::PathReply r = request(1, 0);
+  EXPECT_EQ(r.flags, val::kFlagSafeState);
+  EXPECT_TRUE(r.values.is_zero());
+  EXPECT_EQ(commands_.size_approx(), 1u) << "the move was sent in the safe state";
+}
+
+TEST_F(SafeEffectAtTheScheduler, HoldAfterStepSendsTheStepsMoveThenHolds) {
+  set_from(C::kOperatorStop);
+  const val::PathReply r1 = request(1, 0);
+  EXPECT_EQ(r1.flags, val::kFlagCommand) << "the step in progress finishes";
+  EXPECT_DOUBLE_EQ(r1.values.dx, 0.4);
+  const val::PathReply r2 = request(2, 1);
+  EXPECT_EQ(r2.flags, val::kFlagSafeState) << "then the cell holds";
+  EXPECT_TRUE(r2.values.is_zero());
+  const auto done = completions_.try_pop();
+  ASSERT_TRUE(done);
+  EXPECT_EQ(done->outcome, CompletionOutcome::kApplied);
+}
 
 TEST(SafetyTable, SeveralCausesGiveTheResultOfTheLowestRankAndTheMostSevereStatus) {
   EXPECT_EQ(insertion_result(0), "stopped");

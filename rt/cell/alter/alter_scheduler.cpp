@@ -298,6 +298,8 @@ void AlterScheduler::prepare_reply(const val::PathRequest& m) noexcept {
       for (std::size_t i = 0; i < 6; ++i) sum[i] = base[i] + add[i];
       values = val::Increment::from(sum);
       in_flight_ = f;
+    } else if (external_hold_.load(std::memory_order_acquire)) {
+      reply.flags = val::kFlagSafeState;  // the step is done: hold
     }
   }
   reply.values = values;

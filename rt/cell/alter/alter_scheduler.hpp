@@ -94,8 +94,15 @@ class AlterScheduler {
   void rebind_line(val::SerialLine& line) noexcept;
 
   // ---- safety (any thread) ----
-  /// External safe-state request (force limit, e-stop, operator): zero increments while on.
+  /// External safe-state request (force limit, e-stop, ...): zero increments while on, the
+  /// command in flight or queued is not sent.
   void set_safe_state(bool on) noexcept { external_safe_.store(on, std::memory_order_release); }
+  /// External hold after the step (the operator's stop): a command already queued is still
+  /// sent (the step in progress finishes); every reply without one is a zero increment marked
+  /// as the safe state. The cell's motion port takes no new command meanwhile.
+  void set_hold_after_step(bool on) noexcept {
+    external_hold_.store(on, std::memory_order_release);
+  }
   /// True while zero increments are forced (fault or external request).
   [[nodiscard]] bool safe_state() const noexcept;
   /// The fault flag: abort, silence, line break, or the deadline monitor's streak.
@@ -185,6 +192,7 @@ class AlterScheduler {
   rt::LatencyHistogram full_cycle_;
 
   std::atomic<bool> external_safe_{false};
+  std::atomic<bool> external_hold_{false};
   std::atomic<bool> fault_{false};
   std::atomic<std::uint8_t> fault_abort_{0};  // val::AbortCode of the fault's abort, 0: none
   std::atomic<bool> near_miss_fault_{false};  // the fault is a near-miss streak

@@ -52,6 +52,12 @@ std::optional<double> link_value(const LinkEvent& e) {
   }
 }
 
+std::string_view effect_words(SafeEffect effect) noexcept {
+  return effect == SafeEffect::kHoldAfterStep
+             ? "hold after the step (then zero increments, NNC paused)"
+             : "safe state (zero increments, NNC paused)";
+}
+
 }  // namespace
 
 bool alter_side(SafetyCause cause) noexcept {
@@ -82,7 +88,7 @@ FaultRecord safety_trip_record(const SafetyEvent& trip, bool injected,
     std::snprintf(v, sizeof v, "value=%.3f", trip.value);
     what = v;
   }
-  r.detail = head + what + ": safe state (zero increments, NNC paused)";
+  r.detail = head + what + ": " + std::string(effect_words(row(trip.cause).effect));
   return r;
 }
 

@@ -45,7 +45,10 @@ void SamplerThread::cycle() noexcept {
     facts.near_miss_streak = alter_->near_miss_fault();
   }
   const SafeStateDemand demand = evaluate_cycle(safety_, facts, loop_->cycle_start());
-  if (alter_ != nullptr) alter_->set_safe_state(demand.zero_increments);
+  if (alter_ != nullptr) {
+    alter_->set_safe_state(demand.zero_increments);
+    alter_->set_hold_after_step(demand.hold_after_step);
+  }
   const std::uint32_t reset = peak_reset_.load(std::memory_order_acquire);
   double peak = peak_.load(std::memory_order_relaxed);
   if (reset != peak_reset_seen_) {
