@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "io/val/alter_messages.hpp"
+#include "rt/cell/safety/safety_table.hpp"
 #include "rt/cell/sampler/wrench_sample.hpp"
 
 namespace rac::cell {
@@ -51,11 +52,16 @@ std::optional<double> link_value(const LinkEvent& e) {
   }
 }
 
+std::string_view effect_words(SafeEffect effect) noexcept {
+  return effect == SafeEffect::kHoldAfterStep
+             ? "hold after the step (then zero increments, NNC paused)"
+             : "safe state (zero increments, NNC paused)";
+}
+
 }  // namespace
 
 bool alter_side(SafetyCause cause) noexcept {
-  return cause == SafetyCause::kAlterAbort || cause == SafetyCause::kAlterNearMisses ||
-         cause == SafetyCause::kLinkLost || cause == SafetyCause::kValEStop;
+  return cause < SafetyCause::kCount && row(cause).alter_side;  // the safety table's column
 }
 
 FaultRecord safety_trip_record(const SafetyEvent& trip, bool injected,
@@ -82,7 +88,7 @@ FaultRecord safety_trip_record(const SafetyEvent& trip, bool injected,
     std::snprintf(v, sizeof v, "value=%.3f", trip.value);
     what = v;
   }
-  r.detail = head + what + ": safe state (zero increments, NNC paused)";
+  r.detail = head + what + ": " + std::string(effect_words(row(trip.cause).effect));
   return r;
 }
 
