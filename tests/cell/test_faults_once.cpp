@@ -47,6 +47,8 @@ TEST(FaultsOnce, AnOversizedFrameIsCountedInTheLinkCounters) {
   run_campaign(run, "circular-chamfered", "--insertions 1 --inject oversize-frame@cycle=30");
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_EQ(run.count_events(" rx_oversize=1"), 1) << run.all_events();
+  // The report too (issue 14 item 10: "no counter or report shows them").
+  EXPECT_EQ(run.report.at("alter").at("link").at("rx_oversize").get<int>(), 1) << run.output;
   EXPECT_TRUE(proper(run.result(0))) << run.insertion(0).dump();  // the link survived it
 }
 
