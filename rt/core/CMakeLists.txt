@@ -13,6 +13,9 @@ add_library(rac_rt_core STATIC
   shared_memory.cpp
   sim_clock.cpp
   process_liveness.cpp
+  process/child_process.cpp
+  process/line_reader.cpp
+  process/run_to_end.cpp
 )
 target_include_directories(rac_rt_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
                                   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/rac>)
