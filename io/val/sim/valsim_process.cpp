@@ -1,9 +1,5 @@
 #include "io/val/sim/valsim_process.hpp"
 
-#include <poll.h>
-#include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -13,34 +9,31 @@
 
 #include "io/val/val_error.hpp"
 
-extern char** environ;
-
 namespace rac::val {
+
+namespace {
+
+rt::ChildProcess start_valsim(const std::filesystem::path& exe,
+                              const std::vector<std::string>& args,
+                              const std::string& history_file) {
+  rt::SpawnOptions o{.argv = {exe.string(), "--history", history_file},
+                     .in = rt::Stdio::pipe(),
+                     .out = rt::Stdio::pipe()};
+  o.argv.insert(o.argv.end(), args.begin(), args.end());
+  try {
+    return rt::ChildProcess(o);
+  } catch (const rt::ProcessError& e) {
+    throw ValError(std::string("valsim: ") + e.what());
+  }
+}
+
+}  // namespace
 
 ValsimProcess::ValsimProcess(const std::filesystem::path& exe_path,
                              const std::vector<std::string>& args, std::string history_file)
-    : history_file_(std::move(history_file)) {
-  int in[2], out[2];
-  if (::pipe(in) != 0 || ::pipe(out) != 0) throw ValError("valsim: pipe failed");
-  const std::string exe = exe_path.string();
-  std::vector<std::string> all{exe, "--history", history_file_};
-  all.insert(all.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : all) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_adddup2(&fa, in[0], 0);
-  posix_spawn_file_actions_adddup2(&fa, out[1], 1);
-  posix_spawn_file_actions_addclose(&fa, in[1]);
-  posix_spawn_file_actions_addclose(&fa, out[0]);
-  const int rc = ::posix_spawn(&pid_, exe.c_str(), &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  ::close(in[0]);
-  ::close(out[1]);
-  to_child_ = in[1];
-  from_child_ = out[0];
-  if (rc != 0) throw ValError("valsim: cannot start " + exe);
+    : history_file_(std::move(history_file)),
+      child_(start_valsim(exe_path, args, history_file_)),
+      output_(child_.stdout_pipe().get()) {
   for (int i = 0; i < 3; ++i) {
     const std::string line = read_line();
     if (line.rfind("ALTER_LINE ", 0) == 0)
@@ -54,36 +47,17 @@ ValsimProcess::ValsimProcess(const std::filesystem::path& exe_path,
     throw ValError("valsim: no line names printed");
 }
 
-ValsimProcess::~ValsimProcess() {
-  if (pid_ > 0) {
-    ::kill(pid_, SIGTERM);
-    int status = 0;
-    ::waitpid(pid_, &status, 0);
-  }
-  if (to_child_ >= 0) ::close(to_child_);
-  if (from_child_ >= 0) ::close(from_child_);
-}
+ValsimProcess::~ValsimProcess() = default;  // the child is stopped (SIGTERM) and reaped
 
 std::string ValsimProcess::read_line() {
-  for (int polls = 0; polls < 100; ++polls) {  // at most 100 x 50 ms without output
-    if (const auto nl = buffered_.find('\n'); nl != std::string::npos) {
-      std::string line = buffered_.substr(0, nl);
-      buffered_.erase(0, nl + 1);
-      return line;
-    }
-    pollfd p{from_child_, POLLIN, 0};
-    if (::poll(&p, 1, 50) <= 0) continue;
-    char buf[512];
-    const ssize_t n = ::read(from_child_, buf, sizeof buf);
-    if (n <= 0) throw ValError("valsim: its output ended");
-    buffered_.append(buf, static_cast<std::size_t>(n));
-  }
-  throw ValError("valsim: no output line in time");
+  if (auto line = output_.next(kLineTimeout)) return *line;
+  throw ValError(output_.ended() ? "valsim: its output ended" : "valsim: no output line in time");
 }
 
 std::vector<std::string> ValsimProcess::control(const std::string& command) {
   const std::string line = command + "\n";
-  if (::write(to_child_, line.data(), line.size()) != static_cast<ssize_t>(line.size())) {
+  if (::write(child_.stdin_pipe().get(), line.data(), line.size()) !=
+      static_cast<ssize_t>(line.size())) {
     throw ValError("valsim: cannot write a control command");
   }
   std::vector<std::string> reply;
@@ -102,9 +76,7 @@ long long ValsimProcess::status_value(const std::string& key) {
 
 int ValsimProcess::quit() {
   (void)control("QUIT");
-  int status = 0;
-  ::waitpid(pid_, &status, 0);
-  pid_ = -1;
+  const rt::ExitStatus status = child_.wait();
   std::ifstream in(history_file_);
   std::string line;
   std::getline(in, line);  // header
@@ -123,7 +95,7 @@ int ValsimProcess::quit() {
     r.flags = static_cast<std::uint8_t>(flags);
     history_.push_back(r);
   }
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return status.code;
 }
 
 }  // namespace rac::val

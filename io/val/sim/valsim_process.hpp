@@ -2,13 +2,14 @@
 // valsim as a child process (fault tests, turnaround benchmark): started with its own pty
 // pairs, driven through its stdin control channel, stopped with QUIT (which writes its
 // motion history). Not RT: set-up and test code.
-#include <sys/types.h>
-
+#include <chrono>
 #include <filesystem>
 #include <string>
 #include <vector>
 
 #include "io/val/sim/val_simulator.hpp"
+#include "rt/core/process/child_process.hpp"
+#include "rt/core/process/line_reader.hpp"
 
 namespace rac::val {
 
@@ -36,12 +37,14 @@ class ValsimProcess {
   [[nodiscard]] const std::vector<AppliedReply>& history() const { return history_; }
 
  private:
+  // The longest valsim may stay silent where a line is due (5 s: it used to be 100 polls of
+  // 50 ms without output).
+  static constexpr std::chrono::seconds kLineTimeout{5};
   std::string read_line();
-  pid_t pid_ = -1;
-  int to_child_ = -1;
-  int from_child_ = -1;
-  std::string buffered_;
-  std::string alter_line_, supervisor_line_, link_line_, history_file_;
+  std::string history_file_;
+  rt::ChildProcess child_;  // stdin: control commands; stdout: their replies
+  rt::LineReader output_;
+  std::string alter_line_, supervisor_line_, link_line_;
   std::vector<AppliedReply> history_;
 };
 

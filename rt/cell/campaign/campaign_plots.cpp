@@ -1,14 +1,14 @@
 #include "rt/cell/campaign/campaign_plots.hpp"
 
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
+
+#include "rt/core/process/child_process.hpp"
 
 namespace rac::cell {
 namespace {
@@ -33,19 +33,17 @@ int motion_row(const std::string& m) {
 // Runs gnuplot on `script` inside `dir`: the scripts name their data and PNG files relative
 // to it, so a plot folder can be moved, archived or re-plotted anywhere.
 void run_gnuplot(const std::filesystem::path& dir, const std::string& script) {
-  const pid_t pid = ::fork();
-  if (pid < 0) throw std::runtime_error("fork failed for gnuplot");
-  if (pid == 0) {
-    if (::chdir(dir.c_str()) != 0) ::_exit(126);
-    ::execlp("gnuplot", "gnuplot", script.c_str(), static_cast<char*>(nullptr));
-    ::_exit(127);
+  rt::SpawnOptions o{.argv = {"gnuplot", script}, .search_path = true, .working_dir = dir};
+  rt::ExitStatus status;
+  try {
+    status = rt::ChildProcess(o).wait();
+  } catch (const rt::ProcessError& e) {
+    throw std::runtime_error("gnuplot failed on " + (dir / script).string() + ": " + e.what() +
+                             (e.error_number() == ENOENT ? " (gnuplot not installed)" : ""));
   }
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    throw std::runtime_error(
-        "gnuplot failed on " + (dir / script).string() +
-        (WIFEXITED(status) && WEXITSTATUS(status) == 127 ? " (gnuplot not installed)" : ""));
+  if (!status.success()) {
+    throw std::runtime_error("gnuplot failed on " + (dir / script).string() + " (" +
+                             status.describe() + ")");
   }
 }
 

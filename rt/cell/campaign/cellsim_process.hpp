@@ -20,6 +20,8 @@
 #include <thread>
 #include <vector>
 
+#include "rt/core/process/child_process.hpp"
+
 namespace rac::cell {
 
 class CellsimError : public std::runtime_error {
@@ -42,14 +44,13 @@ class CellsimProcess {
   /// A link announced before `ready`. @throw CellsimError when cellsim did not announce it.
   [[nodiscard]] const std::string& link(const std::string& key) const;
   [[nodiscard]] bool has(const std::string& key) const { return links_.count(key) != 0; }
-  [[nodiscard]] pid_t pid() const noexcept { return pid_; }
+  [[nodiscard]] pid_t pid() const noexcept { return child_.pid(); }
   /// Sends SIGTERM and reaps the process (SIGKILL after 3 s). Idempotent.
   void stop() noexcept;
 
  private:
-  pid_t pid_ = -1;
-  int out_fd_ = -1;  // cellsim's stdout
-  int in_fd_ = -1;   // cellsim's stdin: closing it tells cellsim we are gone
+  // stdin and stdout are pipes: closing stdin tells cellsim we are gone.
+  rt::ChildProcess child_;
   std::thread output_;  // copies cellsim's output to the log after `ready`
   std::map<std::string, std::string> links_;
 };

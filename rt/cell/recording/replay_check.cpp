@@ -1,9 +1,5 @@
 #include "rt/cell/recording/replay_check.hpp"
 
-#include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
-
 #include <bit>
 #include <cerrno>
 #include <cmath>
@@ -16,46 +12,24 @@
 #include "io/jr3/mapping.hpp"
 #include "rt/cell/recording/recording_file.hpp"
 #include "rt/cell/sampler/sampler.hpp"
+#include "rt/core/process/child_process.hpp"
 #include "rt/core/shared_memory.hpp"
 #include "rt/core/sim_clock.hpp"
-
-extern char** environ;
 
 namespace rac::cell {
 namespace {
 constexpr rt::Nanos kTick = rt::kNanosPerSecond / 8000;
 constexpr std::uint32_t kLatches = sample_flag::kOverForceLimit | sample_flag::kSensorFault;
 
-// jr3sim as a child process; killed and reaped on the way out.
-class Child {
- public:
-  Child(const std::filesystem::path& program, std::vector<std::string> args) {
-    args.insert(args.begin(), program.string());
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    const int rc = ::posix_spawn(&pid_, program.c_str(), nullptr, nullptr, argv.data(), environ);
-    if (rc != 0) {
-      throw RecordingError("replay: cannot start " + program.string() + ": " + std::strerror(rc));
-    }
+// jr3sim as a child process; stopped and reaped on the way out.
+rt::ChildProcess start_child(const std::filesystem::path& program, std::vector<std::string> args) {
+  args.insert(args.begin(), program.string());
+  try {
+    return rt::ChildProcess(std::move(args));
+  } catch (const rt::ProcessError& e) {
+    throw RecordingError(std::string("replay: ") + e.what());
   }
-  Child(const Child&) = delete;
-  Child& operator=(const Child&) = delete;
-  ~Child() {
-    if (pid_ <= 0) return;
-    ::kill(pid_, SIGTERM);
-    ::waitpid(pid_, nullptr, 0);
-  }
-  int wait() {
-    int st = 0;
-    ::waitpid(pid_, &st, 0);
-    pid_ = -1;
-    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  }
-
- private:
-  pid_t pid_ = -1;
-};
+}
 
 jr3::MappedArea open_when_ready(const std::string& name, const rt::SimClock& clock) {
   for (int i = 0; i < 10000; ++i) {  // up to ~10 s: jr3sim starting on a loaded machine
@@ -182,8 +156,9 @@ ReplayComparison replay_recording(const std::filesystem::path& file,
 
   rt::SimClock clock = rt::SimClock::create(rt::unique_shm_name("replay-clock"));
   const std::string shm = rt::unique_shm_name("replay-jr3");
-  Child child(jr3sim, {"--shm", shm, "--sim-clock", clock.name(), "--replay", file.string(),
-                       "--samples", std::to_string(samples + 8)});  // + 8: the last row's ticks
+  rt::ChildProcess child =
+      start_child(jr3sim, {"--shm", shm, "--sim-clock", clock.name(), "--replay", file.string(),
+                           "--samples", std::to_string(samples + 8)});  // + 8: the last row's ticks
   const jr3::MappedArea mapped = open_when_ready(shm, clock);
   // Registered is not yet waiting: jr3sim reads now() for its first deadline after it joins.
   // An advance before that read would start it a tick late, one DSP sample behind every row
