@@ -1,16 +1,13 @@
 // The cellsim executable: `probe` output and errors, and `run` as a process with its ptys and
 // shared memory (the contract rt/cell/campaign/cellsim_process.hpp relies on).
-#include <fcntl.h>
 #include <gtest/gtest.h>
-#include <poll.h>
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <atomic>
+#include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
+#include <mutex>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -23,8 +20,11 @@
 #include "io/val/frame_codec.hpp"
 #include "io/val/serial_line.hpp"
 #include "io/val/supervisor_terminal.hpp"
+#include "rt/core/process/child_process.hpp"
+#include "rt/core/process/line_reader.hpp"
 #include "rt/core/realtime_thread.hpp"
 #include "rt/core/shared_memory.hpp"
+#include "rt/core/sim_clock.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace {
@@ -34,16 +34,20 @@ struct Output {
   std::string text;
 };
 
+using namespace std::chrono_literals;
+
+// `cellsim <words of args>` (no word holds a space: the paths are ours).
+std::vector<std::string> cellsim_argv(const std::string& args) {
+  std::vector<std::string> argv{(rac::test::bin_dir() / "cellsim").string()};
+  std::istringstream words(args);
+  for (std::string w; words >> w;) argv.push_back(w);
+  return argv;
+}
+
 Output run(const std::string& args) {
-  const std::string cmd = (rac::test::bin_dir() / "cellsim").string() + " " + args + " 2>&1";
-  Output out;
-  FILE* p = ::popen(cmd.c_str(), "r");
-  if (p == nullptr) return out;
-  char buf[512];
-  while (std::fgets(buf, sizeof buf, p) != nullptr) out.text += buf;
-  const int rc = ::pclose(p);
-  out.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-  return out;
+  rac::rt::SpawnOptions o{.argv = cellsim_argv(args), .err = rac::rt::Stdio::same_as_stdout()};
+  const auto r = rac::rt::run_to_end(o, "", 120s);
+  return Output{r.status.code, r.out};
 }
 
 std::map<std::string, std::string> key_values(const std::string& text) {
@@ -150,60 +154,69 @@ TEST(CellsimProbe, AWrongTypedKeyInASimulatorFileIsRefusedNamingFileKeyTypeAndVa
       << out.text;
 }
 
+// The DSP's sample counter (count_x: +1 per 8 kHz sample, even with no data processed).
+std::uint16_t samples(const rac::jr3::MappedArea& area) {
+  return area.area.load(rac::jr3::offset::kCountX);
+}
+
+// Waits until the DSP has run `n` more samples (sensor time, whichever clock drives it).
+// The shared memory sends no event: it is read every millisecond, up to 60 s of real time.
+[[nodiscard]] bool wait_for_samples(const rac::jr3::MappedArea& area, std::uint32_t n) {
+  std::uint16_t last = samples(area);
+  std::uint32_t seen = 0;
+  for (const auto until = std::chrono::steady_clock::now() + 60s;
+       seen < n && std::chrono::steady_clock::now() < until;) {
+    std::this_thread::sleep_for(1ms);
+    const std::uint16_t now = samples(area);
+    seen += static_cast<std::uint16_t>(now - last);
+    last = now;
+  }
+  return seen >= n;
+}
+
 // A running cellsim: started with pipes, announced links parsed, stopped by closing stdin.
 class CellsimRun : public ::testing::Test {
  protected:
   void start(const std::string& extra) {
-    int in_pipe[2], out_pipe[2];
-    ASSERT_EQ(::pipe(in_pipe), 0);
-    ASSERT_EQ(::pipe(out_pipe), 0);
     jr3_ = rac::rt::unique_shm_name("test-cellsim-jr3");
-    const std::string cmd = (rac::test::bin_dir() / "cellsim").string() +
-                            " run --calibrated --seed 4 --jr3-shm " + jr3_ + kConfig + extra;
-    pid_ = ::fork();
-    ASSERT_GE(pid_, 0);
-    if (pid_ == 0) {
-      ::dup2(in_pipe[0], 0);
-      ::dup2(out_pipe[1], 1);
-      ::close(in_pipe[1]);
-      ::close(out_pipe[0]);
-      ::execl("/bin/sh", "sh", "-c", ("exec " + cmd).c_str(), nullptr);
-      ::_exit(127);
+    child_.emplace(rac::rt::SpawnOptions{
+        .argv = cellsim_argv("run --calibrated --seed 4 --jr3-shm " + jr3_ + kConfig + extra),
+        .in = rac::rt::Stdio::pipe(),
+        .out = rac::rt::Stdio::pipe()});
+    rac::rt::LineReader out(child_->stdout_pipe().get());
+    std::string announced;
+    for (auto line = out.next(60s); line && *line != "ready"; line = out.next(60s)) {
+      announced += *line + "\n";
     }
-    ::close(in_pipe[0]);
-    ::close(out_pipe[1]);
-    stdin_ = in_pipe[1];
-    stdout_ = out_pipe[0];
-    std::string buffer;
-    for (int polls = 0; polls < 200 && buffer.find("ready\n") == std::string::npos; ++polls) {
-      pollfd p{stdout_, POLLIN, 0};
-      if (::poll(&p, 1, 50) <= 0) continue;
-      char chunk[1024];
-      const ssize_t n = ::read(stdout_, chunk, sizeof chunk);
-      if (n <= 0) break;
-      buffer.append(chunk, static_cast<std::size_t>(n));
-    }
-    ASSERT_NE(buffer.find("ready\n"), std::string::npos) << buffer;
-    links_ = key_values(buffer);
+    ASSERT_FALSE(out.ended()) << "cellsim ended before ready:\n" << announced;
+    links_ = key_values(announced);
+    ASSERT_TRUE(links_.count("jr3")) << "cellsim was not ready in 60 s:\n" << announced;
   }
   void TearDown() override {
-    if (stdin_ >= 0) ::close(stdin_);  // cellsim ends when its parent's pipe closes
-    if (pid_ > 0) {
-      int status = 0;
-      for (int i = 0; i < 100 && ::waitpid(pid_, &status, WNOHANG) == 0; ++i) {
-        std::this_thread::sleep_for(std::chrono::milliseconds(20));
-      }
-      if (::waitpid(pid_, &status, WNOHANG) == 0) {
-        ::kill(pid_, SIGKILL);
-        ::waitpid(pid_, &status, 0);
-        ADD_FAILURE() << "cellsim did not stop when its stdin closed";
-      }
+    registration_.reset();  // the master waits for no participant of ours any more
+    clock_.reset();
+    if (!child_) return;
+    child_->stdin_pipe().reset();  // cellsim ends when its parent's pipe closes
+    if (!child_->wait_for(20s)) {
+      (void)child_->stop(0s);
+      ADD_FAILURE() << "cellsim did not stop in 20 s when its stdin closed";
     }
-    if (stdout_ >= 0) ::close(stdout_);
+  }
+  // The lock-step clock cellsim masters, with this thread registered on it: simulated time
+  // stands still while the test talks to the supervisor line and moves only while it sleeps.
+  // The first sleep hands the clock over (the master may be mid-sample when we register).
+  void join_clock() {
+    clock_.emplace(rac::rt::SimClock::open(links_.at("clock")));
+    registration_.emplace(clock_->register_thread());
+    ASSERT_TRUE(clock_->sleep_until(clock_->now() + rac::rt::kNanosPerMilli));
+  }
+  [[nodiscard]] bool sleep_ms(rac::rt::Nanos from, double ms) {
+    return clock_->sleep_until(from + static_cast<rac::rt::Nanos>(ms * 1e6));
   }
   void alter_into_the_face(const std::string& clock);
-  pid_t pid_ = -1;
-  int stdin_ = -1, stdout_ = -1;
+  std::optional<rac::rt::ChildProcess> child_;
+  std::optional<rac::rt::SimClock> clock_;
+  std::optional<rac::rt::SimClock::Registration> registration_;
   std::string jr3_;
   std::map<std::string, std::string> links_;
 };
@@ -228,46 +241,57 @@ TEST_F(CellsimRun, AnnouncesItsLinksServesTheSupervisorLineAndFeedsTheJr3) {
   ASSERT_TRUE(r.ok);
   EXPECT_NE(r.lines.at(1).find("8.00"), std::string::npos) << r.lines.at(1);
 
-  // The DSP runs: count1 advances and filter 0 reads the load's weight (not tared).
+  // The DSP runs: samples are counted, count1 advances, and filter 0 reads the load's weight
+  // (not tared).
   auto area = rac::jr3::open_sim_area(jr3_);
   const auto c0 = area.area.load(rac::jr3::offset::count(1));
-  std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  const auto c1 = area.area.load(rac::jr3::offset::count(1));
-  EXPECT_NE(c0, c1);
+  ASSERT_TRUE(wait_for_samples(area, 80)) << "no 10 ms of DSP samples in 60 s";
+  EXPECT_NE(area.area.load(rac::jr3::offset::count(1)), c0);
   const double fz = area.area.load_signed(rac::jr3::offset::filter(0) + 2) * 50.0 / 16384.0;
   EXPECT_NEAR(fz, -1.2, 0.2);
 }
 
+// On the lock-step clock, with the test a participant: every fault's start and end is
+// checked at its own simulated instant, whatever the machine's load.
 TEST_F(CellsimRun, SensorFaultsOnTheSupervisorLineActOnTheSharedJr3) {
-  start(" --clock real --parts circular-chamfered");
+  start(" --clock sim --parts circular-chamfered --clock-shm " +
+        rac::rt::unique_shm_name("test-cellsim-clock"));
+  ASSERT_NO_FATAL_FAILURE(join_clock());
   rac::val::SupervisorTerminal terminal(rac::val::SerialLine::open({links_["supervisor"], 9600}));
   auto area = rac::jr3::open_sim_area(jr3_);
-  const auto count_x = [&] { return area.area.load(rac::jr3::offset::kCountX); };
   const auto errors = [&] { return area.area.load(rac::jr3::offset::kErrors); };
   const auto fz = [&] {
     return area.area.load_signed(rac::jr3::offset::filter(0) + 2) * 50.0 / 16384.0;
   };
 
+  // The request is applied before the next sample after the reply: 3200 samples frozen.
+  rac::rt::Nanos t = clock_->now();
+  const std::uint16_t before_freeze = samples(area);
   auto r = terminal.execute("SENSOR FREEZE 400");
   ASSERT_TRUE(r.ok) << r.error;
   EXPECT_EQ(r.lines.at(0), "Sensor frozen for 400.000 ms");
-  std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  const auto frozen_at = count_x();
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  EXPECT_EQ(count_x(), frozen_at);  // even the idle counter stopped: the host sees it stale
-  std::this_thread::sleep_for(std::chrono::milliseconds(400));
-  EXPECT_NE(count_x(), frozen_at);  // and it went on after 400 ms
+  ASSERT_TRUE(sleep_ms(t, 100));
+  EXPECT_LE(static_cast<std::uint16_t>(samples(area) - before_freeze),
+            1);  // the host sees it stale
+  ASSERT_TRUE(sleep_ms(t, 399));
+  EXPECT_LE(static_cast<std::uint16_t>(samples(area) - before_freeze), 1) << "thawed early";
+  ASSERT_TRUE(sleep_ms(t, 500));  // it went on after 400 ms: 100 ms of samples since
+  EXPECT_NEAR(static_cast<std::uint16_t>(samples(area) - before_freeze), 800, 2);
 
+  t = clock_->now();
   r = terminal.execute("SENSOR SATURATE fz 300");
   ASSERT_TRUE(r.ok) << r.error;
-  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ASSERT_TRUE(sleep_ms(t, 1));
   EXPECT_EQ(errors(), rac::jr3::error::kSatFx << 2);
-  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  ASSERT_TRUE(sleep_ms(t, 299));
+  EXPECT_EQ(errors(), rac::jr3::error::kSatFx << 2) << "cleared early";
+  ASSERT_TRUE(sleep_ms(t, 301));
   EXPECT_EQ(errors(), 0);
 
+  t = clock_->now();
   const double before = fz();
   ASSERT_TRUE(terminal.execute("SENSOR DRIFT 2").ok);
-  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ASSERT_TRUE(sleep_ms(t, 50));
   EXPECT_NEAR(fz() - before, 2.0, 0.5);  // filter 0 carries the sensor's own noise
 
   r = terminal.execute("SENSOR SATURATE up");
@@ -280,7 +304,32 @@ TEST_F(CellsimRun, SensorFaultsOnTheSupervisorLineActOnTheSharedJr3) {
 // SCHED_FIFO where the machine allows (as rac's ALTER thread does) and keeps its own worst
 // request-to-reply time, so a late reply can be told the machine's (the host itself was
 // descheduled) from the code's.
-void answer_alter(rac::val::SerialLine& line, std::atomic<bool>& stop, std::atomic<int>& replies,
+// The host's replies, counted where the test can wait for a number of them.
+class ReplyCount {
+ public:
+  void add() {
+    {
+      const std::lock_guard lock(mutex_);
+      ++count_;
+    }
+    changed_.notify_all();
+  }
+  [[nodiscard]] bool wait_for(int n, std::chrono::seconds timeout) {
+    std::unique_lock lock(mutex_);
+    return changed_.wait_for(lock, timeout, [&] { return count_ >= n; });
+  }
+  [[nodiscard]] int get() {
+    const std::lock_guard lock(mutex_);
+    return count_;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  int count_ = 0;
+};
+
+void answer_alter(rac::val::SerialLine& line, std::atomic<bool>& stop, ReplyCount& replies,
                   std::atomic<rac::rt::Nanos>& worst_turnaround) {
   (void)rac::rt::configure_current_thread({"test-alter", -1, 85, 0});
   rac::val::FrameDecoder decoder;
@@ -298,11 +347,11 @@ void answer_alter(rac::val::SerialLine& line, std::atomic<bool>& stop, std::atom
         answer = rac::val::Ack{start->mode};
       } else if (const auto* req = std::get_if<rac::val::PathRequest>(&parsed.message)) {
         answer = rac::val::PathReply{req->seq, 0, rac::val::Increment{0, 0, -0.4, 0, 0, 0}};
-        ++replies;
       }
       if (!answer) continue;
       const auto e = rac::val::encode_framed(*answer, frame);
       if (e.ok()) (void)line.write_all({frame, e.size}, 100 * rac::rt::kNanosPerMilli);
+      if (std::holds_alternative<rac::val::PathReply>(*answer)) replies.add();
       const rac::rt::Nanos took = rac::rt::real_clock().now() - t_read;
       if (took > worst_turnaround) worst_turnaround = took;
     }
@@ -314,7 +363,7 @@ void CellsimRun::alter_into_the_face(const std::string& clock) {
   if (HasFatalFailure()) return;
   rac::val::SerialLine alter = rac::val::SerialLine::open({links_["alter"], 38400});
   std::atomic<bool> stop{false};
-  std::atomic<int> replies{0};
+  ReplyCount replies;
   std::atomic<rac::rt::Nanos> worst{0};
   std::thread host([&] { answer_alter(alter, stop, replies, worst); });
   rac::val::SupervisorTerminal terminal(rac::val::SerialLine::open({links_["supervisor"], 9600}));
@@ -328,10 +377,9 @@ void CellsimRun::alter_into_the_face(const std::string& clock) {
   // belief) and a spring deflection of about that much in truth.
   auto r = terminal.execute("EXECUTE ALTER,25", 3 * rac::rt::kNanosPerSecond);
   ASSERT_TRUE(r.ok) << r.error;
-  for (int i = 0; i < 100 && replies < 25; ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  std::this_thread::sleep_for(std::chrono::milliseconds(600));  // the transient settles
+  const bool all_replied = replies.wait_for(25, 60s);
+  ASSERT_TRUE(wait_for_samples(area, 4800))
+      << "no 600 ms of DSP samples in 60 s";  // the transient settles
   // VAL's own lateness is not charged (simulator lag); a reply late because this host was
   // descheduled past the 28 ms period is the machine's doing: say so instead of failing.
   r = terminal.execute("STATUS");
@@ -346,7 +394,8 @@ void CellsimRun::alter_into_the_face(const std::string& clock) {
                  << " us, " << late << " late replies (" << status << ")";
   }
   EXPECT_EQ(late, 0) << status;
-  EXPECT_EQ(replies, 25);
+  EXPECT_TRUE(all_replied);
+  EXPECT_EQ(replies.get(), 25);
   r = terminal.execute("TRUTH");
   ASSERT_TRUE(r.ok);
   EXPECT_NE(r.lines.at(0).find("state=face"), std::string::npos) << r.lines.at(0);
@@ -366,17 +415,26 @@ TEST_F(CellsimRun, TheSameRunsLockStep) {
   alter_into_the_face("--clock sim --clock-shm " + rac::rt::unique_shm_name("test-cellsim-clock"));
 }
 
+// The master moves the clock only when its participants sleep, exactly to the instant they
+// asked for, with the DSP's samples in between: 100 ms is 800 samples, and a supervisor
+// exchange takes no simulated time at all.
 TEST_F(CellsimRun, LockStepMastersASimulatedClock) {
   start(" --clock sim --parts square-chamfered --clock-shm " +
         rac::rt::unique_shm_name("test-cellsim-clock"));
   ASSERT_TRUE(links_.count("clock"));
+  ASSERT_NO_FATAL_FAILURE(join_clock());
   rac::val::SupervisorTerminal terminal(rac::val::SerialLine::open({links_["supervisor"], 9600}));
+  auto area = rac::jr3::open_sim_area(jr3_);
+  const rac::rt::Nanos t0 = clock_->now();
+  const std::uint16_t s0 = samples(area);
   auto r = terminal.execute("PLACE 0 0 1");
   ASSERT_TRUE(r.ok) << r.error;
-  auto area = rac::jr3::open_sim_area(jr3_);
-  const auto c0 = area.area.load(rac::jr3::offset::count(1));
-  std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  EXPECT_NE(area.area.load(rac::jr3::offset::count(1)), c0);
+  ASSERT_TRUE(terminal.execute("TRUTH").ok);
+  EXPECT_EQ(clock_->now(), t0) << "the exchanges took simulated time";
+  EXPECT_EQ(samples(area), s0) << "the DSP ran while the participant was awake";
+  ASSERT_TRUE(sleep_ms(t0, 100));
+  EXPECT_EQ(clock_->now(), t0 + 100 * rac::rt::kNanosPerMilli);
+  EXPECT_EQ(static_cast<std::uint16_t>(samples(area) - s0), 800);
 }
 
 }  // namespace
