@@ -22,7 +22,7 @@ add_dependencies(rac_test_app_cli rac rac-console rac-latency rac-nnc cellsim jr
 # The daemon under systemd's notify protocol (READY, WATCHDOG, STOPPING) and a safe restart.
 rac_add_gtest(rac_test_app_service
   SOURCES test_service_e2e.cpp
-  LABELS "integration" TIMEOUT 400)
+  LIBS rac_rt_core LABELS "integration" TIMEOUT 400)
 add_dependencies(rac_test_app_service rac cellsim)
 
 # The console's one-word queries and wrench reply as pure functions (rt/cell/app/console_queries).

@@ -2,11 +2,8 @@
 // lock-step clock) on a socket in its own temporary directory and does what an operator does,
 // through real `rac-console` pipe invocations, or through the socket directly where one
 // session needs several lines in a row (subscriptions, raw bytes, two clients at once).
-#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -27,9 +24,8 @@
 #include "io/console/client_connection.hpp"
 #include "io/console/console_error.hpp"
 #include "nnc/kb_file.hpp"
+#include "rt/core/process/child_process.hpp"
 #include "tests/support/temp_dir.hpp"
-
-extern char** environ;
 
 namespace {
 
@@ -48,45 +44,23 @@ std::string read_text(const std::filesystem::path& file) {
 class Daemon {
  public:
   explicit Daemon(const rac::test::TempDir& dir)
-      : socket_(dir / "console.sock"), log_(dir / "daemon.log") {
-    const std::vector<std::string> args{(rac::test::bin_dir() / "rac").string(),
-                                        "run",
-                                        "--clock",
-                                        "sim",
-                                        "--socket",
-                                        socket_.string(),
-                                        "--config-dir",
-                                        (rac::test::source_dir() / "config").string(),
-                                        "--out",
-                                        (dir / "out").string()};
-    std::vector<char*> argv;
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, 1, log_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_adddup2(&actions, 1, 2);
-    const int rc = posix_spawn(&pid_, argv[0], &actions, nullptr, argv.data(), environ);
-    posix_spawn_file_actions_destroy(&actions);
-    if (rc != 0) pid_ = -1;
-  }
+      : socket_(dir / "console.sock"),
+        log_(dir / "daemon.log"),
+        child_(rac::rt::SpawnOptions{
+            .argv = {(rac::test::bin_dir() / "rac").string(), "run", "--clock", "sim", "--socket",
+                     socket_.string(), "--config-dir",
+                     (rac::test::source_dir() / "config").string(), "--out",
+                     (dir / "out").string()},
+            .out = rac::rt::Stdio::to_file(log_),
+            .err = rac::rt::Stdio::same_as_stdout()}) {}
   Daemon(const Daemon&) = delete;
   Daemon& operator=(const Daemon&) = delete;
-
-  ~Daemon() {
-    if (pid_ <= 0) return;
-    ::kill(pid_, SIGTERM);
-    for (int i = 0; i < 200 && !exited(); ++i) std::this_thread::sleep_for(50ms);
-    if (!exited()) {
-      ::kill(pid_, SIGKILL);
-      ::waitpid(pid_, nullptr, 0);
-    }
-  }
+  ~Daemon() { (void)child_.stop(10s); }
 
   /// Waits until the console accepts connections; false (and the log) when it never does.
   [[nodiscard]] bool wait_ready(std::chrono::seconds timeout) {
     const auto until = std::chrono::steady_clock::now() + timeout;
-    while (pid_ > 0 && !exited() && std::chrono::steady_clock::now() < until) {
+    while (child_.running() && std::chrono::steady_clock::now() < until) {
       try {
         (void)ClientConnection::connect_unix(socket_);
         return true;
@@ -101,16 +75,9 @@ class Daemon {
   [[nodiscard]] std::string log() const { return read_text(log_); }
 
  private:
-  bool exited() {
-    if (reaped_) return true;
-    reaped_ = ::waitpid(pid_, nullptr, WNOHANG) == pid_;
-    return reaped_;
-  }
-
   std::filesystem::path socket_;
   std::filesystem::path log_;
-  pid_t pid_ = -1;
-  bool reaped_ = false;
+  rac::rt::ChildProcess child_;
 };
 
 struct ConsoleRun {
@@ -132,21 +99,16 @@ class ConsoleEndToEnd : public ::testing::Test {
 
   /// One `rac-console` pipe invocation: `input` on its stdin, one command per line.
   ConsoleRun console(const std::string& input, const std::string& options = "") {
-    const auto in = dir_ / ("in-" + std::to_string(++runs_) + ".txt");
-    std::ofstream(in) << input;
-    const std::string cmd = (rac::test::bin_dir() / "rac-console").string() + " --socket " +
-                            daemon_->socket().string() + " " + options + " < " + in.string() +
-                            " 2>&1";
+    rac::rt::SpawnOptions o{.argv = {(rac::test::bin_dir() / "rac-console").string(), "--socket",
+                                     daemon_->socket().string()},
+                            .err = rac::rt::Stdio::same_as_stdout()};
+    std::istringstream words(options);
+    for (std::string w; words >> w;) o.argv.push_back(w);
+    const auto out = rac::rt::run_to_end(o, input, 120s);
     ConsoleRun r;
-    FILE* p = ::popen(cmd.c_str(), "r");
-    char buf[8192];
-    while (p != nullptr && std::fgets(buf, sizeof buf, p) != nullptr) {
-      std::string line(buf);
-      if (!line.empty() && line.back() == '\n') line.pop_back();
-      r.lines.push_back(line);
-    }
-    const int status = p != nullptr ? ::pclose(p) : -1;
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    std::istringstream text(out.out);
+    for (std::string line; std::getline(text, line);) r.lines.push_back(line);
+    r.exit_code = out.status.code;
     return r;
   }
 
@@ -207,7 +169,6 @@ class ConsoleEndToEnd : public ::testing::Test {
 
   rac::test::TempDir dir_;
   std::unique_ptr<Daemon> daemon_;
-  int runs_ = 0;
 };
 
 /// The value of `key=` in a status line ("" when absent).

@@ -8,18 +8,18 @@
 #include <gtest/gtest.h>
 #include <poll.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/socket.h>
 #include <sys/un.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "rt/core/process/child_process.hpp"
 #include "tests/support/temp_dir.hpp"
 
 extern char** environ;
@@ -85,18 +85,11 @@ class ServiceDaemon {
       if (std::strncmp(*e, "NOTIFY_SOCKET=", 14) != 0 && std::strncmp(*e, "WATCHDOG_", 9) != 0)
         env.emplace_back(*e);
     }
-    std::vector<char*> argv, envp;
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    for (const auto& e : env) envp.push_back(const_cast<char*>(e.c_str()));
-    envp.push_back(nullptr);
     log_ = dir / ("daemon-" + std::to_string(run) + ".log");
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, 1, log_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_adddup2(&actions, 1, 2);
-    if (posix_spawn(&pid_, argv[0], &actions, nullptr, argv.data(), envp.data()) != 0) pid_ = -1;
-    posix_spawn_file_actions_destroy(&actions);
+    child_.emplace(rac::rt::SpawnOptions{.argv = args,
+                                         .env = std::move(env),
+                                         .out = rac::rt::Stdio::to_file(log_),
+                                         .err = rac::rt::Stdio::same_as_stdout()});
   }
   ~ServiceDaemon() { end(SIGKILL); }
   ServiceDaemon(const ServiceDaemon&) = delete;
@@ -104,14 +97,11 @@ class ServiceDaemon {
 
   /// Sends `sig` and reaps the daemon. @return its exit status, -1 when a signal ended it.
   int end(int sig) {
-    if (pid_ <= 0) return -1;
-    ::kill(pid_, sig);
-    int status = 0;
-    ::waitpid(pid_, &status, 0);
-    pid_ = -1;
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    if (!child_ || child_->status()) return -1;
+    (void)child_->signal(sig);
+    return child_->wait().code;
   }
-  [[nodiscard]] bool started() const { return pid_ > 0; }
+  [[nodiscard]] bool started() const { return child_.has_value(); }
   [[nodiscard]] std::string log() const {
     FILE* f = std::fopen(log_.c_str(), "r");
     std::string text;
@@ -123,7 +113,7 @@ class ServiceDaemon {
 
  private:
   std::filesystem::path log_;
-  pid_t pid_ = -1;
+  std::optional<rac::rt::ChildProcess> child_;
 };
 
 constexpr auto kStartUp = std::chrono::milliseconds(90'000);  // cellsim, calibration, loaded host

@@ -1,18 +1,13 @@
 // The real rac-console executable in pipe mode against a real server.
-#include <fcntl.h>
 #include <gtest/gtest.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <array>
+#include <chrono>
 #include <cstdlib>
 #include <string>
 #include <vector>
 
+#include "rt/core/process/child_process.hpp"
 #include "tests/console/console_fixture.hpp"
-
-extern char** environ;
 
 namespace rac::console::test {
 namespace {
@@ -23,53 +18,12 @@ struct ConsoleRun {
   std::string err;
 };
 
-std::string read_all(int fd) {
-  std::string text;
-  std::array<char, 4096> chunk{};
-  ssize_t n = 0;
-  while ((n = ::read(fd, chunk.data(), chunk.size())) > 0)
-    text.append(chunk.data(), static_cast<std::size_t>(n));
-  return text;
-}
-
 // ConsoleRun rac-console with `args`, feeding `input` on stdin (a pipe, so pipe mode).
-ConsoleRun run_console(const std::vector<std::string>& args, const std::string& input,
-                       char** env = environ) {
-  std::array<int, 2> in{}, out{}, err{};
-  EXPECT_EQ(::pipe2(in.data(), O_CLOEXEC), 0);
-  EXPECT_EQ(::pipe2(out.data(), O_CLOEXEC), 0);
-  EXPECT_EQ(::pipe2(err.data(), O_CLOEXEC), 0);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_adddup2(&actions, in[0], STDIN_FILENO);
-  posix_spawn_file_actions_adddup2(&actions, out[1], STDOUT_FILENO);
-  posix_spawn_file_actions_adddup2(&actions, err[1], STDERR_FILENO);
-  const std::string program = (rac::test::bin_dir() / "rac-console").string();
-  std::vector<char*> argv{const_cast<char*>(program.c_str())};
-  for (const auto& arg : args) argv.push_back(const_cast<char*>(arg.c_str()));
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  const int spawned = ::posix_spawn(&pid, program.c_str(), &actions, nullptr, argv.data(), env);
-  posix_spawn_file_actions_destroy(&actions);
-  ::close(in[0]);
-  ::close(out[1]);
-  ::close(err[1]);
-  ConsoleRun run;
-  if (spawned != 0) {
-    ADD_FAILURE() << "cannot start " << program;
-    return run;
-  }
-  // Inputs are small (well under the 64 KiB pipe buffer), so writing all first cannot deadlock.
-  EXPECT_EQ(::write(in[1], input.data(), input.size()), static_cast<ssize_t>(input.size()));
-  ::close(in[1]);
-  run.out = read_all(out[0]);
-  run.err = read_all(err[0]);
-  ::close(out[0]);
-  ::close(err[0]);
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  if (WIFEXITED(status)) run.status = WEXITSTATUS(status);
-  return run;
+ConsoleRun run_console(const std::vector<std::string>& args, const std::string& input) {
+  rac::rt::SpawnOptions o{.argv = {(rac::test::bin_dir() / "rac-console").string()}};
+  o.argv.insert(o.argv.end(), args.begin(), args.end());
+  const auto r = rac::rt::run_to_end(o, input, std::chrono::seconds(120));
+  return ConsoleRun{r.status.code, r.out, r.err};
 }
 
 class RacConsoleTest : public ::testing::Test {

@@ -1,17 +1,9 @@
 #include "tests/desk/desk_daemon.hpp"
 
-#include <fcntl.h>
-#include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <fstream>
 #include <regex>
 #include <stdexcept>
 #include <thread>
-
-extern char** environ;
 
 namespace rac::test::desk {
 namespace {
@@ -21,53 +13,33 @@ std::string read_text(const std::filesystem::path& file) {
   return {std::istreambuf_iterator<char>(in), {}};
 }
 
+rt::ChildProcess start_daemon(const TempDir& dir, const std::vector<std::string>& extra,
+                              const std::filesystem::path& socket, const std::filesystem::path& log,
+                              std::filesystem::path config_dir) {
+  if (config_dir.empty()) config_dir = source_dir() / "config";
+  rt::SpawnOptions o{
+      .argv = {(bin_dir() / "rac").string(), "run", "--clock", "sim", "--socket", socket.string(),
+               "--config-dir", config_dir.string(), "--out", (dir / "out").string()},
+      .out = rt::Stdio::to_file(log),
+      .err = rt::Stdio::same_as_stdout()};
+  o.argv.insert(o.argv.end(), extra.begin(), extra.end());
+  return rt::ChildProcess(o);
+}
+
 }  // namespace
 
 DeskDaemon::DeskDaemon(const TempDir& dir, const std::vector<std::string>& extra,
                        std::filesystem::path config_dir)
-    : socket_(dir / "console.sock"), log_(dir / "daemon.log") {
-  if (config_dir.empty()) config_dir = source_dir() / "config";
-  std::vector<std::string> args{(bin_dir() / "rac").string(),
-                                "run",
-                                "--clock",
-                                "sim",
-                                "--socket",
-                                socket_.string(),
-                                "--config-dir",
-                                config_dir.string(),
-                                "--out",
-                                (dir / "out").string()};
-  args.insert(args.end(), extra.begin(), extra.end());
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, log_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&actions, 1, 2);
-  if (posix_spawn(&pid_, argv[0], &actions, nullptr, argv.data(), environ) != 0) pid_ = -1;
-  posix_spawn_file_actions_destroy(&actions);
-}
+    : socket_(dir / "console.sock"),
+      log_(dir / "daemon.log"),
+      child_(start_daemon(dir, extra, socket_, log_, std::move(config_dir))) {}
 
-DeskDaemon::~DeskDaemon() {
-  if (pid_ <= 0 || exited()) return;
-  ::kill(pid_, SIGTERM);
-  if (!wait_exit(std::chrono::seconds(10))) {
-    ::kill(pid_, SIGKILL);
-    ::waitpid(pid_, nullptr, 0);
-  }
-}
-
-bool DeskDaemon::exited() {
-  if (reaped_) return true;
-  reaped_ = ::waitpid(pid_, &status_, WNOHANG) == pid_;
-  return reaped_;
-}
+DeskDaemon::~DeskDaemon() { (void)child_.stop(std::chrono::seconds(10)); }
 
 std::optional<std::uint16_t> DeskDaemon::wait_ready(std::chrono::seconds timeout) {
   const auto until = std::chrono::steady_clock::now() + timeout;
   static const std::regex desk_line(R"(rac: desk on http://[0-9.]+:([0-9]+)/)");
-  while (pid_ > 0 && !exited() && std::chrono::steady_clock::now() < until) {
+  while (child_.running() && std::chrono::steady_clock::now() < until) {
     const std::string text = read_text(log_);
     if (text.find("rac: console on") != std::string::npos) {
       std::smatch m;
@@ -80,12 +52,9 @@ std::optional<std::uint16_t> DeskDaemon::wait_ready(std::chrono::seconds timeout
 }
 
 std::optional<int> DeskDaemon::wait_exit(std::chrono::seconds timeout) {
-  const auto until = std::chrono::steady_clock::now() + timeout;
-  while (pid_ > 0 && std::chrono::steady_clock::now() < until) {
-    if (exited()) return WIFEXITED(status_) ? WEXITSTATUS(status_) : 128 + WTERMSIG(status_);
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  return std::nullopt;
+  const auto status = child_.wait_for(timeout);
+  if (!status) return std::nullopt;
+  return status->shell_code();
 }
 
 std::string DeskDaemon::log() const { return read_text(log_); }

@@ -2,8 +2,6 @@
 // The `rac run` daemon as a child process for the desk's end-to-end tests (simulated cell,
 // lock-step clock, its console socket and output in the test's own directory), stopped with
 // SIGTERM as systemd would.
-#include <sys/types.h>
-
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
@@ -11,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "rt/core/process/child_process.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace rac::test::desk {
@@ -35,11 +34,8 @@ class DeskDaemon {
   [[nodiscard]] const std::filesystem::path& socket() const { return socket_; }
 
  private:
-  bool exited();
   std::filesystem::path socket_, log_;
-  pid_t pid_ = -1;
-  bool reaped_ = false;
-  int status_ = 0;
+  rt::ChildProcess child_;  // stopped with SIGTERM (SIGKILL after 10 s) on destruction
 };
 
 /// A copy of the source tree's config/ under `dir`, with `replace` applied to rac.toml

@@ -3,12 +3,7 @@
 // test reads the page's own DOM through the DevTools protocol: the wrench values changed and
 // the campaign row appeared. It saves screenshots in the build tree (desk-screenshot.png during
 // the insertion, desk-screenshot-row.png after it).
-#include <fcntl.h>
 #include <gtest/gtest.h>
-#include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -16,10 +11,9 @@
 #include <thread>
 
 #include "io/console/client_connection.hpp"
+#include "rt/core/process/child_process.hpp"
 #include "tests/desk/desk_client.hpp"
 #include "tests/desk/desk_daemon.hpp"
-
-extern char** environ;
 
 namespace {
 
@@ -41,47 +35,10 @@ std::filesystem::path find_chromium() {
 class Browser {
  public:
   Browser(const std::filesystem::path& exe, const TempDir& dir, const std::string& url)
-      : profile_(dir / "chromium-profile") {
-    std::filesystem::create_directories(profile_);
-    std::vector<std::string> args{exe.string(),
-                                  "--headless",
-                                  "--no-sandbox",
-                                  "--disable-gpu",
-                                  "--disable-quic",
-                                  "--no-first-run",
-                                  "--disable-background-networking",
-                                  "--disable-component-update",
-                                  "--disable-sync",
-                                  "--user-data-dir=" + profile_.string(),
-                                  "--remote-debugging-port=0",
-                                  "--window-size=1400,1900",
-                                  url};
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    const auto log = dir / "chromium.log";
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_adddup2(&actions, 1, 2);
-    posix_spawnattr_t attr;
-    posix_spawnattr_init(&attr);
-    posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP);
-    posix_spawnattr_setpgroup(&attr, 0);
-    if (posix_spawn(&pid_, argv[0], &actions, &attr, argv.data(), environ) != 0) pid_ = -1;
-    posix_spawnattr_destroy(&attr);
-    posix_spawn_file_actions_destroy(&actions);
-  }
+      : profile_(dir / "chromium-profile"), child_(start(exe, dir, profile_, url)) {}
   Browser(const Browser&) = delete;
   Browser& operator=(const Browser&) = delete;
-  ~Browser() {
-    if (pid_ <= 0) return;
-    ::kill(-pid_, SIGTERM);  // the group this test started
-    for (int i = 0; i < 100 && ::waitpid(pid_, nullptr, WNOHANG) == 0; ++i)
-      std::this_thread::sleep_for(50ms);
-    ::kill(-pid_, SIGKILL);
-    ::waitpid(pid_, nullptr, WNOHANG);
-  }
+  ~Browser() { (void)child_.stop(5s); }  // SIGTERM to the group this test started, then SIGKILL
 
   /// The DevTools port Chromium wrote into its profile, 0 when it did not within `timeout`.
   std::uint16_t devtools_port(std::chrono::seconds timeout) {
@@ -96,8 +53,20 @@ class Browser {
   }
 
  private:
+  static rac::rt::ChildProcess start(const std::filesystem::path& exe, const TempDir& dir,
+                                     const std::filesystem::path& profile, const std::string& url) {
+    std::filesystem::create_directories(profile);
+    return rac::rt::ChildProcess(rac::rt::SpawnOptions{
+        .argv = {exe.string(), "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
+                 "--no-first-run", "--disable-background-networking", "--disable-component-update",
+                 "--disable-sync", "--user-data-dir=" + profile.string(),
+                 "--remote-debugging-port=0", "--window-size=1400,1900", url},
+        .out = rac::rt::Stdio::to_file(dir / "chromium.log"),
+        .err = rac::rt::Stdio::same_as_stdout(),
+        .group = rac::rt::SpawnOptions::Group::kOwnGroup});
+  }
   std::filesystem::path profile_;
-  pid_t pid_ = -1;
+  rac::rt::ChildProcess child_;
 };
 
 // One page's DevTools session: Runtime.evaluate and Page.captureScreenshot.

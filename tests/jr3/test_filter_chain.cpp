@@ -8,10 +8,16 @@
 
 #include "io/jr3/csv_replay.hpp"
 #include "io/jr3/filter_chain.hpp"
-#include "tests/jr3/child_process.hpp"
+#include "rt/core/process/child_process.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace {
+
+// Runs jr3sim with `args` to its end. @return its exit code (-1: a signal ended it).
+int run_jr3sim(std::vector<std::string> args) {
+  args.insert(args.begin(), (rac::test::bin_dir() / "jr3sim").string());
+  return rac::rt::ChildProcess(std::move(args)).wait().code;
+}
 using rac::jr3::FilterChain;
 using rac::jr3::TimedWrench;
 using rac::jr3::Wrench;
@@ -21,8 +27,8 @@ std::vector<TimedWrench> run_filter(const std::vector<TimedWrench>& in, int k) {
   const auto in_path = (dir / "in.csv").string();
   const auto out_path = (dir / "out.csv").string();
   rac::jr3::write_wrench_csv(in_path, in);
-  const int status = rac::test::run_program(
-      "jr3sim", {"--replay", in_path, "--filter", std::to_string(k), "--out", out_path});
+  const int status =
+      run_jr3sim({"--replay", in_path, "--filter", std::to_string(k), "--out", out_path});
   EXPECT_EQ(status, 0);
   return rac::jr3::load_wrench_csv(out_path);
 }
@@ -114,8 +120,7 @@ TEST(FilterChainOffline, BadInputFileIsRejectedWithItsLineNamed) {
     EXPECT_NE(std::string(e.what()).find(":3: field 'fz'"), std::string::npos) << e.what();
   }
   // Bad input is a usage error (cli/cli.hpp: 0 ok, 1 failure, 2 usage).
-  EXPECT_EQ(rac::test::run_program("jr3sim", {"--replay", in_path, "--filter", "3", "--out",
-                                              (dir / "out.csv").string()}),
+  EXPECT_EQ(run_jr3sim({"--replay", in_path, "--filter", "3", "--out", (dir / "out.csv").string()}),
             2);
 }
 

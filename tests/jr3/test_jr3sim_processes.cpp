@@ -1,6 +1,7 @@
 // jr3sim and the reader/sampler as two processes over real POSIX shared memory. Most tests run
 // on the lock-step SimClock (this test is its master), so every bound is in samples/cycles.
 #include <gtest/gtest.h>
+#include <signal.h>
 
 #include <cmath>
 #include <fstream>
@@ -12,7 +13,7 @@
 #include "io/jr3/transform.hpp"
 #include "rt/cell/sampler/sampler.hpp"
 #include "rt/core/periodic_loop.hpp"
-#include "tests/jr3/child_process.hpp"
+#include "rt/core/process/child_process.hpp"
 #include "tests/jr3/lock_step.hpp"
 #include "tests/support/temp_dir.hpp"
 
@@ -22,6 +23,12 @@ using rac::cell::Sampler;
 using rac::cell::SamplerConfig;
 using rac::cell::WrenchSample;
 namespace flag = rac::cell::sample_flag;
+
+// jr3sim with `args`, streams inherited.
+rac::rt::ChildProcess jr3sim(std::vector<std::string> args) {
+  args.insert(args.begin(), (rac::test::bin_dir() / "jr3sim").string());
+  return rac::rt::ChildProcess(std::move(args));
+}
 
 std::optional<MappedArea> open_when_ready(const std::string& name) {
   for (int i = 0; i < 5000; ++i) {
@@ -46,8 +53,7 @@ class Jr3simLockStep : public ::testing::Test {
     // slot it passes over, which would wake-mark a jr3sim already asleep (see the report).
     registration_.emplace(lock_->clock().register_thread());
     shm_ = rac::rt::unique_shm_name("jr3-dsp");
-    child_.emplace("jr3sim", std::vector<std::string>{"--shm", shm_, "--sim-clock", lock_->name(),
-                                                      "--script", script_path});
+    child_.emplace(jr3sim({"--shm", shm_, "--sim-clock", lock_->name(), "--script", script_path}));
     mapped_ = open_when_ready(shm_);
     ASSERT_TRUE(mapped_.has_value()) << "jr3sim did not create " << shm_;
     ASSERT_TRUE(lock_->start(2)) << "jr3sim did not register on the clock";
@@ -58,7 +64,7 @@ class Jr3simLockStep : public ::testing::Test {
     registration_.reset();
     if (lock_) lock_->stop();  // releases jr3sim's clock wait so it can exit
     if (child_) {
-      EXPECT_EQ(child_->wait(), 0);
+      EXPECT_EQ(child_->wait().code, 0);
     }
   }
   void ticks(int n) { ASSERT_TRUE(lock_->wait_ticks(n)); }
@@ -76,7 +82,7 @@ class Jr3simLockStep : public ::testing::Test {
   WrenchSample last_store_;
 
   rac::test::TempDir dir_;
-  std::optional<rac::test::ChildProcess> child_;  // declared first: destroyed last
+  std::optional<rac::rt::ChildProcess> child_;  // declared first: destroyed last
   std::optional<rac::test::LockStep> lock_;
   std::optional<rac::rt::SimClock::Registration> registration_;
   std::string shm_;
@@ -266,7 +272,7 @@ TEST(Jr3simFreeRun, TornReadsAcrossProcessesAreRetriedAndNeverMixSamples) {
   rac::test::TempDir dir;
   const auto script = (dir / "s.txt").string();
   std::ofstream(script) << "0 sine all 10 50\n";
-  rac::test::ChildProcess child("jr3sim", {"--shm", shm, "--rate", "0", "--script", script});
+  rac::rt::ChildProcess child(jr3sim({"--shm", shm, "--rate", "0", "--script", script}));
   auto mapped = open_when_ready(shm);
   ASSERT_TRUE(mapped.has_value());
   Reader reader(mapped->area, 64);
@@ -280,14 +286,14 @@ TEST(Jr3simFreeRun, TornReadsAcrossProcessesAreRetriedAndNeverMixSamples) {
   }
   EXPECT_EQ(mixed, 0u);
   EXPECT_GT(reader.torn_attempts(), 0u) << reads << " reads";
-  child.terminate();
-  EXPECT_EQ(child.wait(), 0);
+  (void)child.signal(SIGTERM);
+  EXPECT_EQ(child.wait().code, 0);
 }
 
 TEST(Jr3simRealTime, SamplerAndDspRunAsTwoProcessesAt8kHz) {
   const auto shm = rac::rt::unique_shm_name("jr3-rt");
-  rac::test::ChildProcess child("jr3sim",
-                                {"--shm", shm, "--constant", "2", "-1", "4", "0.5", "0", "0"});
+  rac::rt::ChildProcess child(
+      jr3sim({"--shm", shm, "--constant", "2", "-1", "4", "0.5", "0", "0"}));
   auto mapped = open_when_ready(shm);
   ASSERT_TRUE(mapped.has_value());
   SamplerConfig config;
@@ -313,8 +319,8 @@ TEST(Jr3simRealTime, SamplerAndDspRunAsTwoProcessesAt8kHz) {
   std::uint64_t telemetry = 0;
   while (sampler.telemetry().try_pop()) ++telemetry;
   EXPECT_EQ(telemetry, 400u);
-  child.terminate();
-  EXPECT_EQ(child.wait(), 0);
+  (void)child.signal(SIGTERM);
+  EXPECT_EQ(child.wait().code, 0);
 }
 
 }  // namespace

@@ -4,7 +4,6 @@
 // endless read of /dev/zero); stale temporaries of killed saves are cleaned up.
 #include <gtest/gtest.h>
 #include <sys/stat.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -13,6 +12,7 @@
 #include "nnc/derived_pkb.hpp"
 #include "nnc/errors.hpp"
 #include "nnc/kb_file.hpp"
+#include "rt/core/process/child_process.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace rac::nnc {
@@ -86,11 +86,9 @@ TEST(KbHostileFiles, AFileLargerThanTheLimitIsRefusedNotReadToTheEnd) {
 }
 
 pid_t a_finished_process() {
-  const pid_t child = ::fork();
-  if (child == 0) ::_exit(0);
-  int status = 0;
-  ::waitpid(child, &status, 0);
-  return child;  // reaped: this pid runs no process now (until the kernel reuses it)
+  rac::rt::ChildProcess child({"/bin/true"});
+  (void)child.wait();
+  return child.pid();  // reaped: this pid runs no process now (until the kernel reuses it)
 }
 
 TEST(KbHostileFiles, StaleTemporariesOfDeadSavesAreRemovedLiveOnesKept) {

@@ -1,10 +1,7 @@
 // `rac run --record DIR`, the console's `record start|stop|status` and `rac replay` end to end:
 // the daemon (simulated cell, lock-step clock) as an operator runs it, over its real socket.
-#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
 
 #include <chrono>
 #include <fstream>
@@ -15,9 +12,8 @@
 
 #include "io/console/client_connection.hpp"
 #include "io/console/console_error.hpp"
+#include "rt/core/process/child_process.hpp"
 #include "tests/support/temp_dir.hpp"
-
-extern char** environ;
 
 namespace {
 using rac::console::ClientConnection;
@@ -28,46 +24,14 @@ std::string read_text(const std::filesystem::path& file) {
   return {std::istreambuf_iterator<char>(in), {}};
 }
 
-// A program of ours with stdout+stderr into `log`; wait() gives its exit code.
-class Program {
- public:
-  Program(const std::string& name, std::vector<std::string> args,
-          const std::filesystem::path& log) {
-    args.insert(args.begin(), (rac::test::bin_dir() / name).string());
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_adddup2(&actions, 1, 2);
-    if (posix_spawn(&pid_, argv[0], &actions, nullptr, argv.data(), environ) != 0) pid_ = -1;
-    posix_spawn_file_actions_destroy(&actions);
-  }
-  Program(const Program&) = delete;
-  Program& operator=(const Program&) = delete;
-  ~Program() {
-    if (pid_ <= 0) return;
-    ::kill(pid_, SIGKILL);
-    ::waitpid(pid_, nullptr, 0);
-  }
-  int wait() {
-    int st = 0;
-    ::waitpid(pid_, &st, 0);
-    pid_ = -1;
-    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  }
-  void terminate() const { ::kill(pid_, SIGTERM); }
-  /// SIGKILL, as a crash or the OOM killer would, and reaped.
-  void kill() {
-    ::kill(pid_, SIGKILL);
-    (void)wait();
-  }
-  [[nodiscard]] bool running() const { return pid_ > 0 && ::waitpid(pid_, nullptr, WNOHANG) == 0; }
-
- private:
-  pid_t pid_ = -1;
-};
+// A program of ours with stdout+stderr into `log`.
+rac::rt::ChildProcess program(const std::string& name, std::vector<std::string> args,
+                              const std::filesystem::path& log) {
+  args.insert(args.begin(), (rac::test::bin_dir() / name).string());
+  return rac::rt::ChildProcess(rac::rt::SpawnOptions{.argv = std::move(args),
+                                                     .out = rac::rt::Stdio::to_file(log),
+                                                     .err = rac::rt::Stdio::same_as_stdout()});
+}
 
 // The source config with the sampler at 8 kHz on the simulated clock (one cycle per DSP
 // sample: what an exact replay needs).
@@ -100,7 +64,7 @@ std::vector<std::string> daemon_args(const rac::test::TempDir& dir,
 }
 
 std::optional<ClientConnection> connect_when_ready(const std::filesystem::path& socket,
-                                                   const Program& daemon) {
+                                                   rac::rt::ChildProcess& daemon) {
   for (int i = 0; i < 1200 && daemon.running(); ++i) {
     try {
       auto c = ClientConnection::connect_unix(socket);
@@ -132,9 +96,10 @@ std::uint64_t rows_in(const std::string& status) {
 TEST(RecordE2e, ADirectoryThatCannotBeWrittenStopsRacRunBeforeAnythingStarts) {
   rac::test::TempDir dir;
   std::ofstream(dir / "plain") << "not a directory";
-  Program rac("rac", daemon_args(dir, rac::test::source_dir() / "config", dir / "plain" / "rec"),
+  auto rac =
+      program("rac", daemon_args(dir, rac::test::source_dir() / "config", dir / "plain" / "rec"),
               dir / "rac.log");
-  EXPECT_EQ(rac.wait(), 1);
+  EXPECT_EQ(rac.wait().code, 1);
   const std::string log = read_text(dir / "rac.log");
   EXPECT_NE(log.find("rac: recording directory " + (dir / "plain" / "rec").string()),
             std::string::npos)
@@ -145,7 +110,7 @@ TEST(RecordE2e, ADirectoryThatCannotBeWrittenStopsRacRunBeforeAnythingStarts) {
 TEST(RecordE2e, RacRunRecordsFromItsFirstCycleTheConsoleStopsAndStartsAndRacReplayIsExact) {
   rac::test::TempDir dir;
   const auto config = config_at_8khz(dir);
-  Program rac("rac", daemon_args(dir, config, dir / "rec"), dir / "rac.log");
+  auto rac = program("rac", daemon_args(dir, config, dir / "rec"), dir / "rac.log");
   auto c = connect_when_ready(dir / "console.sock", rac);
   ASSERT_TRUE(c.has_value()) << read_text(dir / "rac.log");
 
@@ -189,15 +154,15 @@ TEST(RecordE2e, RacRunRecordsFromItsFirstCycleTheConsoleStopsAndStartsAndRacRepl
     status = ask(*c, "record status");
   }
   EXPECT_GT(rows_in(status), 0u) << status;
-  rac.terminate();
-  EXPECT_EQ(rac.wait(), 0);
+  (void)rac.signal(SIGTERM);
+  EXPECT_EQ(rac.wait().code, 0);
   const std::string log = read_text(dir / "rac.log");
   EXPECT_NE(log.find("rac: recorded " + (dir / "out" / "later").string()), std::string::npos)
       << log;
 
   // The first recording (from the sampler's first cycle) replays bit for bit.
-  Program replay("rac", {"replay", file}, dir / "replay.log");
-  EXPECT_EQ(replay.wait(), 0) << read_text(dir / "replay.log");
+  auto replay = program("rac", {"replay", file}, dir / "replay.log");
+  EXPECT_EQ(replay.wait().code, 0) << read_text(dir / "replay.log");
   const std::string printed = read_text(dir / "replay.log");
   std::cout << printed;
   EXPECT_NE(printed.find("replay: EXACT"), std::string::npos) << printed;
@@ -205,8 +170,8 @@ TEST(RecordE2e, RacRunRecordsFromItsFirstCycleTheConsoleStopsAndStartsAndRacRepl
   // A recording that did not start at the first cycle says why it cannot be exact.
   std::filesystem::path later;
   for (const auto& e : std::filesystem::directory_iterator(dir / "out" / "later")) later = e.path();
-  Program partial("rac", {"replay", later.string()}, dir / "partial.log");
-  EXPECT_EQ(partial.wait(), 1);
+  auto partial = program("rac", {"replay", later.string()}, dir / "partial.log");
+  EXPECT_EQ(partial.wait().code, 1);
   EXPECT_NE(read_text(dir / "partial.log").find("not exact by construction: the recording starts"),
             std::string::npos)
       << read_text(dir / "partial.log");
@@ -217,7 +182,7 @@ TEST(RecordE2e, RacRunRecordsFromItsFirstCycleTheConsoleStopsAndStartsAndRacRepl
 TEST(RecordE2e, AKilledDaemonLeavesAPartFileWhoseRowsStillReplay) {
   rac::test::TempDir dir;
   const auto config = config_at_8khz(dir);
-  Program rac("rac", daemon_args(dir, config, dir / "rec"), dir / "rac.log");
+  auto rac = program("rac", daemon_args(dir, config, dir / "rec"), dir / "rac.log");
   auto c = connect_when_ready(dir / "console.sock", rac);
   ASSERT_TRUE(c.has_value()) << read_text(dir / "rac.log");
   EXPECT_TRUE(ask(*c, "bias").starts_with("OK"));  // something happens: a tare
@@ -229,7 +194,8 @@ TEST(RecordE2e, AKilledDaemonLeavesAPartFileWhoseRowsStillReplay) {
   }
   ASSERT_GT(rows_in(status), 20000u) << status;
   c.reset();
-  rac.kill();
+  (void)rac.signal(SIGKILL);  // as a crash or the OOM killer would
+  (void)rac.wait();
   std::filesystem::path part;
   int finished = 0;
   for (const auto& e : std::filesystem::directory_iterator(dir / "rec")) {
@@ -246,8 +212,8 @@ TEST(RecordE2e, AKilledDaemonLeavesAPartFileWhoseRowsStillReplay) {
     std::filesystem::resize_file(part, text.rfind('\n') + 1);
     std::cout << "the kill tore the last row; dropped it\n";
   }
-  Program replay("rac", {"replay", part.string()}, dir / "replay.log");
-  EXPECT_EQ(replay.wait(), 0) << read_text(dir / "replay.log");
+  auto replay = program("rac", {"replay", part.string()}, dir / "replay.log");
+  EXPECT_EQ(replay.wait().code, 0) << read_text(dir / "replay.log");
   EXPECT_NE(read_text(dir / "replay.log").find("replay: EXACT"), std::string::npos)
       << read_text(dir / "replay.log");
 }
@@ -255,8 +221,8 @@ TEST(RecordE2e, AKilledDaemonLeavesAPartFileWhoseRowsStillReplay) {
 TEST(RecordE2e, RacReplayRefusesAFileThatIsNotARecordingNamingWhy) {
   rac::test::TempDir dir;
   std::ofstream(dir / "old.csv") << "t,fx,fy,fz,mx,my,mz\n0,1,2,3,4,5,6\n";
-  Program replay("rac", {"replay", (dir / "old.csv").string()}, dir / "replay.log");
-  EXPECT_EQ(replay.wait(), 2);
+  auto replay = program("rac", {"replay", (dir / "old.csv").string()}, dir / "replay.log");
+  EXPECT_EQ(replay.wait().code, 2);
   EXPECT_NE(read_text(dir / "replay.log").find("metadata line"), std::string::npos)
       << read_text(dir / "replay.log");
 }
