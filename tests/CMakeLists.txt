@@ -42,3 +42,4 @@ endforeach()
 add_subdirectory(app)
 add_subdirectory(report)   # report.json against docs/report.schema.json, strict CSV traces, rac plot
 add_subdirectory(install)  # the Debian package, DESTDIR install, find_package(rac)
+add_subdirectory(product)  # no product target compiles simulator code

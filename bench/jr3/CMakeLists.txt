@@ -3,4 +3,4 @@ rac_add_bench(rac-bench-jr3
   SOURCES bench_jr3.cpp
           ${PROJECT_SOURCE_DIR}/rt/cell/sampler/sampler_config.cpp
           ${PROJECT_SOURCE_DIR}/rt/cell/sampler/sampler.cpp
-  LIBS rac_io_jr3)
+  LIBS rac_jr3sim)

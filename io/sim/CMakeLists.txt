@@ -16,7 +16,7 @@ target_compile_definitions(rac_sim PRIVATE RAC_SOURCE_CONFIG_DIR="${PROJECT_SOUR
 # Only the build tree's executables may fall back to the source tree's config (cli/install_paths.hpp).
 set_property(SOURCE parts.cpp APPEND PROPERTY COMPILE_DEFINITIONS
              RAC_BUILD_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
-target_link_libraries(rac_sim PUBLIC rac_rt_core rac_config rac_valsim rac_io_jr3 Eigen3::Eigen
+target_link_libraries(rac_sim PUBLIC rac_rt_core rac_config rac_valsim rac_jr3sim Eigen3::Eigen
                       tomlplusplus::tomlplusplus
                       PRIVATE rac_warnings)
 

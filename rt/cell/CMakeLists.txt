@@ -50,7 +50,7 @@ add_executable(rac app/rac_main.cpp app/campaign_command.cpp app/compare_command
 target_link_libraries(rac PRIVATE rac_cell rac_desk CLI11::CLI11 PkgConfig::LIBSYSTEMD rac_warnings)
 
 add_executable(rac-latency tools/rac_latency.cpp)
-target_link_libraries(rac-latency PRIVATE rac_cell CLI11::CLI11 rac_warnings)
+target_link_libraries(rac-latency PRIVATE rac_cell rac_jr3sim CLI11::CLI11 rac_warnings)
 
 add_executable(rac-stale-probe tools/rac_stale_probe.cpp)
 target_link_libraries(rac-stale-probe PRIVATE rac_cell CLI11::CLI11 rac_warnings)

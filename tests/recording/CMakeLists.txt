@@ -2,7 +2,7 @@
 # sampler, and a recorded simulated insertion replayed bit for bit through jr3sim.
 rac_add_gtest(rac_test_recording_units
   SOURCES test_recording_file.cpp test_recorder_sampler.cpp
-  LIBS rac_cell LABELS "unit;concurrency")
+  LIBS rac_cell rac_jr3sim LABELS "unit;concurrency")
 rac_add_gtest(rac_test_recording_replay
   SOURCES test_record_replay.cpp
   LIBS rac_cell LABELS integration TIMEOUT 600)
