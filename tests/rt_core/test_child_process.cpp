@@ -4,6 +4,8 @@
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -228,6 +230,35 @@ TEST(ChildProcess, AFileThatCannotBeOpenedIsNamedAndLeaksNothing) {
   }
   EXPECT_EQ(open_fds(), before);
   EXPECT_THROW(ChildProcess(SpawnOptions{}), ProcessError) << "an empty argv";
+  EXPECT_EQ(open_fds(), before);
+}
+
+// With no descriptor left for the pidfd the child cannot be waited for with a deadline: it is
+// killed and reaped before the error, and nothing stays open.
+TEST(ChildProcess, AChildThatCannotBeWatchedIsEndedAndTheErrorSaysWhy) {
+  const std::size_t before = open_fds();
+  rlimit old{};
+  ASSERT_EQ(::getrlimit(RLIMIT_NOFILE, &old), 0);
+  const int lowest_free = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
+  ASSERT_GE(lowest_free, 0);
+  ::close(lowest_free);
+  rlimit low = old;
+  low.rlim_cur = static_cast<rlim_t>(lowest_free);  // no new descriptor at all
+  ASSERT_EQ(::setrlimit(RLIMIT_NOFILE, &low), 0);
+  std::string error;
+  int error_number = 0;
+  try {
+    ChildProcess child(shell("exec sleep 60"));
+  } catch (const ProcessError& e) {
+    error = e.what();
+    error_number = e.error_number();
+  }
+  ASSERT_EQ(::setrlimit(RLIMIT_NOFILE, &old), 0);
+  EXPECT_EQ(error_number, EMFILE);
+  EXPECT_EQ(error, "/bin/sh: pidfd_open: Too many open files");
+  errno = 0;
+  EXPECT_EQ(::waitpid(-1, nullptr, WNOHANG), -1) << "a child was left behind";
+  EXPECT_EQ(errno, ECHILD);
   EXPECT_EQ(open_fds(), before);
 }
 

@@ -206,9 +206,12 @@ ChildProcess::ChildProcess(const SpawnOptions& options) {
   }
   own_group_ = options.group != SpawnOptions::Group::kParents;
   pidfd_.reset(open_pidfd(pid_));
-  if (!pidfd_) {
+  if (!pidfd_) {  // no way to wait with a deadline: end the child at once (a blocking reap)
     const int e = errno;
-    (void)stop(std::chrono::nanoseconds::zero());
+    (void)::kill(own_group_ ? -pid_ : pid_, SIGKILL);
+    while (::waitpid(pid_, nullptr, 0) < 0 && errno == EINTR) {
+    }
+    pid_ = -1;
     throw ProcessError(failure(program_ + ": pidfd_open", e), e);
   }
 }
@@ -295,7 +298,9 @@ ExitStatus ChildProcess::stop(std::chrono::nanoseconds grace) noexcept {
   } catch (const ProcessError&) {  // waitpid failing means the child is no longer ours
     status_ = ExitStatus{};
   }
-  if (own_group_) (void)::kill(-pid_, SIGKILL);  // whatever the child left in its group
+  // Whatever the child left in its group. The group id stays taken while a member lives, so
+  // this reaches only our group (ESRCH once it is empty).
+  if (own_group_) (void)::kill(-pid_, SIGKILL);
   return *status_;
 }
 
