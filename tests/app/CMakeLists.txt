@@ -16,7 +16,7 @@ add_dependencies(rac_test_app_compare rac)
 # Every tool's --version, --help, exit codes and unknown subcommands (cli/cli.hpp).
 rac_add_gtest(rac_test_app_cli
   SOURCES test_cli_e2e.cpp
-  LABELS "integration" TIMEOUT 120)
+  LIBS rac_rt_core LABELS "integration" TIMEOUT 120)
 add_dependencies(rac_test_app_cli rac rac-console rac-latency rac-nnc cellsim jr3sim valsim)
 
 # The daemon under systemd's notify protocol (READY, WATCHDOG, STOPPING) and a safe restart.

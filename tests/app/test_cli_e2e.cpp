@@ -3,12 +3,13 @@
 // option or an unknown subcommand is a usage error (exit 2, CLI11's own codes never leak out)
 // that names what was wrong. Run on the built executables, each as its own process.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <cstdio>
+#include <chrono>
 #include <regex>
+#include <sstream>
 #include <string>
 
+#include "rt/core/process/child_process.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace {
@@ -19,23 +20,13 @@ struct ToolRun {
   std::string err;  // stderr
 };
 
-// Runs `tool args` with stdout and stderr captured apart (stderr through a file).
+// Runs `tool args` (words without spaces) with stdin empty and stdout and stderr captured apart.
 ToolRun run(const std::string& tool, const std::string& args) {
-  rac::test::TempDir dir;
-  const auto err_file = dir / "stderr";
-  const std::string cmd = (rac::test::bin_dir() / tool).string() + " " + args + " 2>" +
-                          err_file.string() + " </dev/null";
-  ToolRun r;
-  FILE* p = ::popen(cmd.c_str(), "r");
-  char buf[4096];
-  while (p != nullptr && std::fgets(buf, sizeof buf, p) != nullptr) r.out += buf;
-  const int status = p != nullptr ? ::pclose(p) : -1;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  if (FILE* e = std::fopen(err_file.c_str(), "r")) {
-    while (std::fgets(buf, sizeof buf, e) != nullptr) r.err += buf;
-    std::fclose(e);
-  }
-  return r;
+  rac::rt::SpawnOptions o{.argv = {(rac::test::bin_dir() / tool).string()}};
+  std::istringstream words(args);
+  for (std::string w; words >> w;) o.argv.push_back(w);
+  const auto r = rac::rt::run_to_end(o, "", std::chrono::seconds(120));
+  return ToolRun{r.status.code, r.out, r.err};
 }
 
 const char* const kTools[] = {"rac",     "rac-console", "rac-latency", "rac-nnc",
