@@ -123,7 +123,7 @@ TEST_F(RecordReplay, AJr3simThatExitsIsReportedAsExitedNotAsSlow) {
     (void)replay_recording(rec_->summary.file, "/bin/false");
     FAIL() << "a replay through /bin/false returned";
   } catch (const RecordingError& e) {
-    EXPECT_NE(std::string(e.what()).find("jr3sim exited (status 1) before it created its area"),
+    EXPECT_NE(std::string(e.what()).find("jr3sim ended (exit 1) before it created its area"),
               std::string::npos)
         << e.what();
   }

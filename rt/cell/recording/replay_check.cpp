@@ -1,9 +1,5 @@
 #include "rt/cell/recording/replay_check.hpp"
 
-#include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
-
 #include <bit>
 #include <cerrno>
 #include <cmath>
@@ -16,68 +12,45 @@
 #include "io/jr3/mapping.hpp"
 #include "rt/cell/recording/recording_file.hpp"
 #include "rt/cell/sampler/sampler.hpp"
+#include "rt/core/process/child_process.hpp"
 #include "rt/core/shared_memory.hpp"
 #include "rt/core/sim_clock.hpp"
-
-extern char** environ;
 
 namespace rac::cell {
 namespace {
 constexpr rt::Nanos kTick = rt::kNanosPerSecond / 8000;
 constexpr std::uint32_t kLatches = sample_flag::kOverForceLimit | sample_flag::kSensorFault;
 
-// jr3sim as a child process; killed and reaped on the way out.
-class Child {
- public:
-  Child(const std::filesystem::path& program, std::vector<std::string> args) {
-    args.insert(args.begin(), program.string());
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    const int rc = ::posix_spawn(&pid_, program.c_str(), nullptr, nullptr, argv.data(), environ);
-    if (rc != 0) {
-      throw RecordingError("replay: cannot start " + program.string() + ": " + std::strerror(rc));
-    }
+// jr3sim as a child process; stopped and reaped on the way out.
+rt::ChildProcess start_child(const std::filesystem::path& program, std::vector<std::string> args) {
+  args.insert(args.begin(), program.string());
+  try {
+    return rt::ChildProcess(std::move(args));
+  } catch (const rt::ProcessError& e) {
+    throw RecordingError(std::string("replay: ") + e.what());
   }
-  Child(const Child&) = delete;
-  Child& operator=(const Child&) = delete;
-  ~Child() {
-    if (pid_ <= 0) return;
-    ::kill(pid_, SIGTERM);
-    ::waitpid(pid_, nullptr, 0);
-  }
-  int wait() {
-    int st = 0;
-    ::waitpid(pid_, &st, 0);
-    pid_ = -1;
-    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  }
-  /// Throws, naming `what` was awaited, when the child has exited: a dead jr3sim is told from
-  /// a slow one by its process, not by a timer (a loaded machine can take any time to start it).
-  void require_alive(const char* what) {
-    int st = 0;
-    if (pid_ <= 0 || ::waitpid(pid_, &st, WNOHANG) != pid_) return;
-    pid_ = -1;
-    throw RecordingError("replay: jr3sim exited (" +
-                         (WIFEXITED(st) ? "status " + std::to_string(WEXITSTATUS(st))
-                                        : "signal " + std::to_string(WTERMSIG(st))) +
-                         ") before it " + std::string(what));
-  }
+}
 
- private:
-  pid_t pid_ = -1;
-};
+// Throws, naming what was awaited, when jr3sim has ended: a dead jr3sim is told from a slow one
+// by its process, not by a timer (a loaded machine can take any time to start it).
+void require_alive(rt::ChildProcess& child, const char* what) {
+  if (const auto ended = child.try_wait()) {
+    throw RecordingError("replay: jr3sim ended (" + ended->describe() + ") before it " +
+                         std::string(what));
+  }
+}
 
 // Polls until jr3sim has created its area and joined the clock, for as long as it lives (the
 // test's own timeout bounds a jr3sim that hangs alive).
-jr3::MappedArea open_when_ready(const std::string& name, const rt::SimClock& clock, Child& child) {
+jr3::MappedArea open_when_ready(const std::string& name, const rt::SimClock& clock,
+                                rt::ChildProcess& child) {
   for (;;) {
     try {
       jr3::MappedArea m = jr3::open_sim_area(name);
       if (m.area.load(jr3::offset::kModelNo) != 0 && clock.participants() == 1) return m;
     } catch (const rt::SharedMemoryError&) {
     }
-    child.require_alive("created its area and joined the clock");
+    require_alive(child, "created its area and joined the clock");
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
 }
@@ -85,8 +58,8 @@ jr3::MappedArea open_when_ready(const std::string& name, const rt::SimClock& clo
 // Registered is not yet waiting: jr3sim reads now() for its first deadline after it joins.
 // An advance before that read would start it a tick late, one DSP sample behind every row
 // (seen under stress-ng). Quiescent means it sleeps until the first tick.
-void wait_until_waiting(rt::SimClock& clock, Child& child, const char* what) {
-  while (!clock.wait_until_quiescent(rt::kNanosPerSecond)) child.require_alive(what);
+void wait_until_waiting(rt::SimClock& clock, rt::ChildProcess& child, const char* what) {
+  while (!clock.wait_until_quiescent(rt::kNanosPerSecond)) require_alive(child, what);
 }
 
 std::string hz(double rate) {
@@ -202,8 +175,9 @@ ReplayComparison replay_recording(const std::filesystem::path& file,
 
   rt::SimClock clock = rt::SimClock::create(rt::unique_shm_name("replay-clock"));
   const std::string shm = rt::unique_shm_name("replay-jr3");
-  Child child(jr3sim, {"--shm", shm, "--sim-clock", clock.name(), "--replay", file.string(),
-                       "--samples", std::to_string(samples + 8)});  // + 8: the last row's ticks
+  rt::ChildProcess child =
+      start_child(jr3sim, {"--shm", shm, "--sim-clock", clock.name(), "--replay", file.string(),
+                           "--samples", std::to_string(samples + 8)});  // + 8: the last row's ticks
   const jr3::MappedArea mapped = open_when_ready(shm, clock, child);
   wait_until_waiting(clock, child, "waited on the clock it joined");
   Sampler sampler(mapped.area, info.setup.sampler);
