@@ -699,4 +699,34 @@ TEST_F(ConsoleEndToEnd, ServesTwoClientsAtOnceAndQuitClosesOnlyOne) {
   EXPECT_EQ(field(status(), "job"), "none");  // and new clients still are
 }
 
+// Issue 14 items 5 and 6 through the console: knowledge-base paths stay in the KB directory (no
+// absolute path, no '..', no symlink out of it), a save never replaces a file that is not a
+// knowledge base without --force, and a load error never echoes a foreign file's content.
+TEST_F(ConsoleEndToEnd, KbPathsOutsideTheKbDirectoryAndForeignFilesAreRefusedAndLeftAsTheyWere) {
+  const auto kb_dir = dir_ / "out";  // the KB directory: the daemon's --out
+  const std::string refused = "ERR not-allowed knowledge base '";
+  EXPECT_TRUE(reply("kb save ../escaped.csv").starts_with(refused + "../escaped.csv': '..'"));
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "escaped.csv"));
+  const auto outside = dir_ / "absolute.csv";
+  EXPECT_TRUE(reply("kb save " + outside.string()).starts_with(refused + outside.string()));
+  EXPECT_FALSE(std::filesystem::exists(outside));
+  std::filesystem::create_symlink(dir_, kb_dir / "link");
+  EXPECT_TRUE(reply("kb save link/through.csv").starts_with(refused + "link/through.csv'"));
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "through.csv"));
+
+  const auto notes = kb_dir / "notes.txt";
+  std::ofstream(notes) << "SECRET=operator notes, not a knowledge base\n";
+  const std::string no_force = reply("kb save notes.txt");
+  EXPECT_TRUE(no_force.starts_with("ERR not-allowed kb save ")) << no_force;
+  EXPECT_NE(no_force.find("add --force to replace it"), std::string::npos) << no_force;
+  EXPECT_EQ(read_text(notes), "SECRET=operator notes, not a knowledge base\n");
+
+  const std::string load = reply("kb load notes.txt");
+  EXPECT_EQ(load.find("SECRET"), std::string::npos) << load;
+  wait_idle();
+  const std::string result = reply("result");
+  EXPECT_EQ(result.find("SECRET"), std::string::npos) << result;
+  EXPECT_NE(result.find("notes.txt"), std::string::npos) << result;  // it names the file
+}
+
 }  // namespace

@@ -19,7 +19,7 @@ add_dependencies(rac_test_cell_faults rac cellsim)
 # Issue 14's end-to-end fault tests (VAL e-stop, motion envelope, faults that fire once,
 # count streaks): `fault` label like the suite above; alter-stall ones run on the real clock.
 rac_add_gtest(rac_test_cell_faults_once
-  SOURCES test_faults_safety_causes.cpp test_faults_once.cpp
+  SOURCES test_faults_safety_causes.cpp test_faults_once.cpp test_kb_temporaries_e2e.cpp
   LIBS nlohmann_json::nlohmann_json LABELS "integration;fault" TIMEOUT 300)
 add_dependencies(rac_test_cell_faults_once rac cellsim)
 # The report's fault records from a controller on the simulated cell, in-process: an injected
