@@ -25,4 +25,6 @@ std::optional<LearningState> parse_learning_state(std::string_view text) noexcep
   return std::nullopt;
 }
 
+std::string_view learning_state_names() noexcept { return "ON, OFF, START, STOP"; }
+
 }  // namespace rac::nnc

@@ -14,8 +14,12 @@ enum class LearningState : std::uint8_t { kOn = 0, kOff = 1, kStart = 2, kStop =
 
 /// "ON", "OFF", "START", "STOP".
 std::string_view to_string(LearningState s) noexcept;
-/// Inverse of to_string(), case-insensitive ("on" works). nullopt if unknown.
+/// Inverse of to_string(), case-insensitive ("on" works). nullopt if unknown: the caller
+/// refuses the text, naming it and learning_state_names(). The code base's only parser of
+/// learning states (campaign files, the console, reports read back).
 std::optional<LearningState> parse_learning_state(std::string_view text) noexcept;
+/// "ON, OFF, START, STOP": what parse_learning_state() accepts, for error messages.
+std::string_view learning_state_names() noexcept;
 
 /// True for ON and START.
 constexpr bool learns(LearningState s) noexcept {

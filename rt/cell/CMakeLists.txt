@@ -22,6 +22,7 @@ add_library(rac_cell STATIC
   insertion/contact_cues.cpp
   insertion/exploration.cpp
   insertion/insertion_procedure.cpp
+  insertion/insertion_report.cpp
   insertion/learning_guards.cpp
   insertion/oscillation_detector.cpp
   faults/inject_spec.cpp

@@ -34,9 +34,9 @@ parts = "square-chamfered"
   EXPECT_EQ(plan.name, "c");
   EXPECT_EQ(plan.profile, "original");
   ASSERT_EQ(plan.insertions.size(), 11u);
-  EXPECT_EQ(plan.insertions[0].learning, "ON");
+  EXPECT_EQ(plan.insertions[0].learning, rac::nnc::LearningState::kOn);
   EXPECT_DOUBLE_EQ(plan.insertions[8].offset[0], -0.8);
-  EXPECT_EQ(plan.insertions[9].learning, "OFF");
+  EXPECT_EQ(plan.insertions[9].learning, rac::nnc::LearningState::kOff);
   EXPECT_EQ(plan.insertions[10].parts, "square-chamfered");
 }
 
@@ -103,4 +103,26 @@ TEST(CampaignPlan, EveryShippedCampaignLoads) {
   EXPECT_EQ(load_campaign(dir / "circular-chamfered.toml").insertions.size(), 16u);
   EXPECT_EQ(load_campaign(dir / "rotational.toml").insertions.size(), 25u);
   EXPECT_EQ(load_campaign(dir / "random.toml").insertions.size(), 400u);
+}
+
+// One learning-state parser (nnc's) for campaign files, the console and reports: case does not
+// matter, and an unknown state is refused with the text it was given.
+TEST(CampaignPlan, LearningStatesAreReadByTheOneParser) {
+  rac::test::TempDir d;
+  const auto plan = load_campaign(write(d,
+                                        "parts='p'\nkb='k'\n[[insertion]]\noffset=[0,0,0]\n"
+                                        "learning='stop'\n"));
+  ASSERT_EQ(plan.insertions.size(), 1u);
+  EXPECT_EQ(plan.insertions[0].learning, rac::nnc::LearningState::kStop);
+  try {
+    (void)load_campaign(write(d,
+                              "parts='p'\nkb='k'\n[random]\nlearning='PAUSE'\n"
+                              "[[random.envelope]]\nname='e'\nxy_mm=1\nrz_deg=1\n"));
+    ADD_FAILURE() << "PAUSE was accepted";
+  } catch (const CampaignError& e) {
+    EXPECT_NE(std::string(e.what()).find(
+                  "random.learning: must be one of ON, OFF, START, STOP (not \"PAUSE\")"),
+              std::string::npos)
+        << e.what();
+  }
 }

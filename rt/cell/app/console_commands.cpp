@@ -458,7 +458,7 @@ void add_motion(console::CommandRegistry& reg, CellController& cell, console::Jo
                      std::lock_guard lock(s.mutex);
                      plan.parts = s.parts;
                      plan.offset = s.offset;
-                     plan.learning = std::string(nnc::to_string(cell.learning()));
+                     plan.learning = cell.learning();
                      index = s.insertions + 1;
                    }
                    Reply reply = console::start_job(

@@ -27,14 +27,18 @@ void check_keys(const std::filesystem::path& file, const std::string& where, con
   }
 }
 
-std::string learning_of(const std::filesystem::path& file, const std::string& key,
-                        const toml::node_view<const toml::node>& node, const std::string& dflt) {
-  if (!node) return dflt;
-  const auto v = node.value<std::string>();
-  if (!v || (*v != "ON" && *v != "OFF" && *v != "START" && *v != "STOP")) {
-    fail(file, key, "must be one of ON, OFF, START, STOP");
+// The one learning-state parser (nnc's); the file and key name what it refused.
+nnc::LearningState learning_of(const std::filesystem::path& file, const std::string& key,
+                               const toml::node_view<const toml::node>& node) {
+  if (!node) return nnc::LearningState::kOn;
+  const auto text = node.value<std::string>();
+  const auto state = text ? nnc::parse_learning_state(*text) : std::nullopt;
+  if (!state) {
+    fail(file, key,
+         "must be one of " + std::string(nnc::learning_state_names()) +
+             (text ? " (not \"" + *text + "\")" : " (a string)"));
   }
-  return *v;
+  return *state;
 }
 
 std::array<double, 3> offset_of(const std::filesystem::path& file, const std::string& key,
@@ -68,7 +72,7 @@ void read_insertions(const std::filesystem::path& file, const toml::table& root,
     ins.parts = parts;
     r.text("parts", ins.parts);
     ins.offset = offset_of(file, key + "offset", (*t)["offset"]);
-    ins.learning = learning_of(file, key + "learning", (*t)["learning"], "ON");
+    ins.learning = learning_of(file, key + "learning", (*t)["learning"]);
     std::int64_t repeat = 1;
     r.integer64("repeat", repeat, 1, 10000);
     for (std::int64_t r = 0; r < repeat; ++r) plan.insertions.push_back(ins);
@@ -81,7 +85,7 @@ void read_random(const std::filesystem::path& file, const toml::table& random, C
   TomlReader r(file, random, "random.");
   std::int64_t count = 200;
   r.integer64("count", count, 1, 100000);
-  const std::string learning = learning_of(file, "random.learning", random["learning"], "ON");
+  const nnc::LearningState learning = learning_of(file, "random.learning", random["learning"]);
   const toml::array* envs = random["envelope"].as_array();
   if (envs == nullptr || envs->empty())
     fail(file, "random.envelope", "needs at least one [[random.envelope]]");

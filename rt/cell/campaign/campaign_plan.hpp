@@ -9,7 +9,7 @@
 //   seed    = 1                         # simulator seed (arm errors, noise)
 //   [[insertion]]                       # one table per insertion, or per run of equal ones
 //   offset   = [-0.8, -0.4, 0.0]        # dx [mm], dy [mm], dRz [deg] from the hole centre
-//   learning = "ON"                     # ON | OFF | START | STOP
+//   learning = "ON"                     # ON | OFF | START | STOP (nnc::parse_learning_state)
 //   repeat   = 9                        # optional, default 1
 //   parts    = "square-chamfered"       # optional override
 //
@@ -18,25 +18,19 @@
 //   learning = "ON"
 //   [[random.envelope]]
 //   name = "original"  xy_mm = 1.5  rz_deg = 3.0
-#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "rt/cell/insertion/insertion_plan.hpp"
+
 namespace rac::cell {
 
 class CampaignError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
-};
-
-struct InsertionPlan {
-  std::string parts;
-  std::array<double, 3> offset{};  // dx [mm], dy [mm], dRz [deg]
-  std::string learning = "ON";     // ON | OFF | START | STOP
-  std::string envelope;            // random campaigns: the envelope's name
 };
 
 struct CampaignPlan {

@@ -1,5 +1,6 @@
 #pragma once
-// What a campaign reports: the per-insertion table the original cell printed, and a JSON
+// What a campaign reports: the per-insertion table the original cell printed (its rows, the
+// insertion's own InsertionReport, in rt/cell/insertion/insertion_report.hpp), and a JSON
 // document (its JSON Schema: docs/report.schema.json, version kReportSchemaVersion; every
 // count present as an integer even when 0; null for a figure the clock cannot give).
 #include <array>
@@ -15,7 +16,7 @@
 #include "rt/cell/campaign/display_units.hpp"
 #include "rt/cell/campaign/fault_record.hpp"
 #include "rt/cell/campaign/run_identity.hpp"
-#include "rt/cell/sampler/steady_state_capture.hpp"
+#include "rt/cell/insertion/insertion_report.hpp"
 #include "rt/core/latency_histogram.hpp"
 
 namespace rac::cell {
@@ -23,46 +24,6 @@ namespace rac::cell {
 /// report.json's "schema_version" (docs/report.schema.json); raised on an incompatible change.
 /// 2: "faults" became structured records (FaultRecord) instead of the event log's lines.
 inline constexpr int kReportSchemaVersion = 2;
-
-/// One step of an insertion, for the per-insertion trace CSV and plots.
-struct StepTrace {
-  int step = 0;
-  double time_s = 0;
-  std::string motion;              // "X+", ... or "none"
-  std::array<double, 6> before{};  // steady wrench before the move [lb, lb·in]
-  std::array<double, 6> after{};   // steady wrench after the move
-  double f_before = 0;
-  double f_after = 0;
-  std::string decision;  // learn | recall | error | explore | none
-  std::string reason;
-  std::array<double, 6> pose{};  // pose VAL reports after the move [mm, deg]
-  std::string contact_state;     // simulated cell only
-};
-
-struct InsertionReport {
-  int index = 0;
-  std::string parts;
-  std::array<double, 3> offset{};
-  std::string learning;
-  std::string envelope;  // random campaigns
-  int new_patterns = 0;
-  std::vector<std::string> learnt_motions;
-  int alignment_motions = 0;
-  int exploration_motions = 0;
-  int total_motions = 0;
-  double processing_time_s = 0;  // NNC sensing + train + test
-  double insertion_time_s = 0;   // on the clock that ran
-  // ok | force_limit | oscillation | timeout | alter_abort | alter_near_misses | sensor_fault |
-  // motion_envelope | val_estop | stopped
-  std::string result = "stopped";
-  double max_force_lb = 0;
-  double mean_force_lb = 0;
-  double depth_mm = 0;
-  int kb_size = 0;                      // knowledge base size after the insertion
-  std::optional<SettleFigures> settle;  // the waits after its moves (none: no move was read)
-  std::string comment;
-  std::vector<StepTrace> steps;
-};
 
 struct AlterFigures {
   std::uint64_t cycles = 0, late = 0, repeated = 0, aborts = 0, near_misses = 0;

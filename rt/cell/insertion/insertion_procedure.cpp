@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdio>
 
-#include "nnc/learning_state.hpp"
 #include "rt/cell/insertion/contact_cues.hpp"
 #include "rt/cell/insertion/learning_guards.hpp"
 #include "rt/cell/insertion/oscillation_detector.hpp"
@@ -14,13 +13,6 @@ namespace {
 
 std::array<double, 6> to_array(const Eigen::Matrix<double, 6, 1>& v) {
   return {v[0], v[1], v[2], v[3], v[4], v[5]};
-}
-
-nnc::LearningState parse_state(const std::string& s) {
-  if (s == "OFF") return nnc::LearningState::kOff;
-  if (s == "START") return nnc::LearningState::kStart;
-  if (s == "STOP") return nnc::LearningState::kStop;
-  return nnc::LearningState::kOn;
 }
 
 // Depth of the tip below the hole's top face [mm], from VAL's pose: the insertion starts
@@ -157,22 +149,12 @@ std::string result_for(const Safety& safety) {
   return "stopped";
 }
 
-InsertionReport report_for(const InsertionPlan& plan, int index) {
-  InsertionReport r;
-  r.index = index;
-  r.parts = plan.parts;
-  r.offset = plan.offset;
-  r.learning = plan.learning;
-  r.envelope = plan.envelope;
-  return r;
-}
-
 InsertionReport run_insertion(ProcedureContext& ctx, const InsertionPlan& plan, int index) {
   Run run;
   run.report = report_for(plan, index);
   InsertionReport& rep = run.report;
   const rt::Nanos t_start = ctx.clock.now();
-  ctx.nnc.begin_insertion(static_cast<std::uint32_t>(index), parse_state(plan.learning));
+  ctx.nnc.begin_insertion(static_cast<std::uint32_t>(index), plan.learning);
   const rt::Nanos processing_before = ctx.nnc.stats().processing_ns;
 
   auto bias = ctx.sensor_port.bias();

@@ -15,12 +15,12 @@
 #include <string_view>
 
 #include "nnc/controller.hpp"
-#include "rt/cell/campaign/campaign_plan.hpp"
-#include "rt/cell/campaign/campaign_report.hpp"
 #include "rt/cell/config/learning_profile_file.hpp"
 #include "rt/cell/config/rac_config.hpp"
 #include "rt/cell/insertion/cell_ports.hpp"
 #include "rt/cell/insertion/exploration.hpp"
+#include "rt/cell/insertion/insertion_plan.hpp"
+#include "rt/cell/insertion/insertion_report.hpp"
 #include "rt/cell/safety/safety.hpp"
 #include "rt/core/clock.hpp"
 #include "rt/core/latency_histogram.hpp"
@@ -60,9 +60,6 @@ struct ProcedureContext {
   /// Called after every step, when given (must return quickly: the insertion waits).
   std::function<void(const StepView&)> after_step = {};
 };
-
-/// A report for insertion `index` of `plan` that names it and has not run yet (result "stopped").
-InsertionReport report_for(const InsertionPlan& plan, int index);
 
 /// Runs insertion `index` (1-based) of `plan` from wherever the scenario placed the peg.
 InsertionReport run_insertion(ProcedureContext& ctx, const InsertionPlan& plan, int index);
