@@ -23,7 +23,10 @@ add_library(rac_cell STATIC
   insertion/exploration.cpp
   insertion/insertion_procedure.cpp
   insertion/insertion_report.cpp
+  insertion/insertion_result.cpp
+  insertion/insertion_step.cpp
   insertion/learning_guards.cpp
+  insertion/motion_choice.cpp
   insertion/oscillation_detector.cpp
   faults/inject_spec.cpp
   safety/motion_envelope.cpp

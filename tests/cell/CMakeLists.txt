@@ -3,7 +3,7 @@ rac_add_gtest(rac_test_cell_units
           test_rac_config.cpp test_learning_guards.cpp test_oscillation_detector.cpp
           test_motion_envelope.cpp test_inject_spec_count.cpp test_strict_config.cpp
           test_kb_paths.cpp
-          test_trace_csv.cpp
+          test_trace_csv.cpp test_insertion_step.cpp
   LIBS rac_cell LABELS "unit;concurrency")
 # The whole pipeline (rac + cellsim as processes) on the lock-step clock.
 rac_add_gtest(rac_test_cell_pipeline

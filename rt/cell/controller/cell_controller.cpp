@@ -650,13 +650,13 @@ InsertionReport CellController::insert_now(const InsertionPlan& plan, int index)
   const auto participant = join_lockstep();
   InsertionReport failed = report_for(plan, index);
   if (!safety_.motion_allowed()) {
-    failed.result = result_for(safety_);
+    failed.result = std::string(to_string(result_for(safety_)));
     failed.comment = "safe state before the insertion: " + safety_.describe_active();
     if (auto* o = observer_.load(std::memory_order_acquire)) o->on_insertion(failed);
     return failed;
   }
   if (!start_alter_session(plan)) {
-    failed.result = "alter_abort";
+    failed.result = std::string(to_string(InsertionResult::kAlterAbort));
     failed.comment = "the ALTER session did not start";
     if (auto* o = observer_.load(std::memory_order_acquire)) o->on_insertion(failed);
     return failed;
@@ -671,23 +671,17 @@ InsertionReport CellController::insert_now(const InsertionPlan& plan, int index)
   SupervisorContactProbe truth(
       [this](const std::string& c) { return supervisor_outside_lockstep(c); });
   const bool lockstep_sim = links_.simulated && dynamic_cast<rt::SimClock*>(&clock_) != nullptr;
-  ProcedureContext ctx{insertion,
-                       config_.sensor,
-                       profile_,
+  InsertionContext ctx{insertion_settings(insertion, config_.sensor, profile_),
                        *nnc_,
-                       *sensor_port_,
-                       *motion_port_,
+                       {*sensor_port_, *motion_port_, lockstep_sim ? &truth : nullptr},
                        safety_,
                        clock_,
-                       lockstep_sim ? &truth : nullptr,
-                       [this](int i, int s) { before_step(i, s); },
-                       [this](const nnc::KnowledgeBase& kb) { return save_ekb(kb); },
-                       &biased_before_,
-                       &predict_time_,
-                       &retrain_time_,
-                       [this](const StepView& v) {
-                         if (auto* o = observer_.load(std::memory_order_acquire)) o->on_step(v);
-                       }};
+                       {[this](int i, int s) { before_step(i, s); },
+                        [this](const nnc::KnowledgeBase& kb) { return save_ekb(kb); },
+                        [this](const StepView& v) {
+                          if (auto* o = observer_.load(std::memory_order_acquire)) o->on_step(v);
+                        },
+                        &predict_time_, &retrain_time_, &biased_before_}};
   // Insertion-wide faults (drift) act before the procedure's free-space bias, which then
   // sees them against the last insertion's.
   for (const auto& spec : take_faults(index, std::nullopt)) fire_fault(spec);

@@ -90,9 +90,9 @@ void DeskFeed::on_event(const std::string& line) {
 void DeskFeed::on_step(const StepView& v) {
   const StepTrace& t = v.trace;
   std::string step =
-      json{{"type", "step"},       {"insertion", v.insertion},  {"step", t.step},
-           {"motion", t.motion},   {"source", v.source},        {"decision", t.decision},
-           {"learnt", v.learnt},   {"depth_mm", v.depth_mm},    {"f_before", t.f_before},
+      json{{"type", "step"},       {"insertion", v.insertion},      {"step", t.step},
+           {"motion", t.motion},   {"source", to_string(v.source)}, {"decision", t.decision},
+           {"learnt", v.learnt},   {"depth_mm", v.depth_mm},        {"f_before", t.f_before},
            {"f_after", t.f_after}, {"contact", t.contact_state}}
           .dump(-1, ' ', false, json::error_handler_t::replace);
   std::lock_guard lock(mutex_);
