@@ -54,7 +54,8 @@ TEST(FaultRecords, AnInjectedFreezeIsAnInjectedSensorFaultAndAFreezeNobodyInject
   std::vector<std::string> log;
   {
     CellController cell(config, profile, kb, sim.take_links(), dir / "out");
-    const InsertionPlan plan{"circular-chamfered", {0.4, -0.3, 0.0}, "ON", ""};
+    const InsertionPlan plan{
+        "circular-chamfered", {0.4, -0.3, 0.0}, rac::nnc::LearningState::kOn, ""};
     {
       const auto participant = cell.join_lockstep();
       cell.start();

@@ -87,7 +87,8 @@ Outcome two_insertions(Stall stall, double timeout_s = 0.2) {
   CampaignPlan plan;
   plan.name = "liveness";
   for (int i = 0; i < 2; ++i)
-    plan.insertions.push_back({"circular-chamfered", {0.4, -0.3, 0.0}, "ON", ""});
+    plan.insertions.push_back(
+        {"circular-chamfered", {0.4, -0.3, 0.0}, rac::nnc::LearningState::kOn, ""});
   Outcome out;
   {
     const auto participant = cell.join_lockstep();

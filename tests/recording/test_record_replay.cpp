@@ -43,7 +43,8 @@ Recorded record_one_insertion(const rac::test::TempDir& dir) {
     cell.start();
     EXPECT_TRUE(cell.supervisor("CALIBRATE").ok);
     EXPECT_EQ(cell.set_param("end_depth_mm", 1.0), "");  // a short insertion: ~30 moves
-    r.report = cell.insert({"circular-chamfered", {0.4, -0.3, 0.0}, "ON", ""}, 1);
+    r.report =
+        cell.insert({"circular-chamfered", {0.4, -0.3, 0.0}, rac::nnc::LearningState::kOn, ""}, 1);
   }
   r.summary = cell.recorder().stop();
   cell.stop();
