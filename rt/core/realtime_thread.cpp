@@ -13,7 +13,7 @@
 namespace rac::rt {
 namespace {
 
-StepResult failed(const std::string& what, int err) {
+SetupStatus failed(const std::string& what, int err) {
   return {false, what + ": " + std::strerror(err)};
 }
 
@@ -34,7 +34,7 @@ std::once_flag g_warned;
 }  // namespace
 
 std::string SetupReport::to_text() const {
-  auto step = [](const char* what, const StepResult& r) {
+  auto step = [](const char* what, const SetupStatus& r) {
     return std::string(what) + (r.ok ? " ok" : " failed (" + r.reason + ")");
   };
   return step("name", name) + ", " + step("affinity", affinity) + ", " +
@@ -71,7 +71,7 @@ SetupReport configure_current_thread(const ThreadSetup& setup) {
   return report;
 }
 
-StepResult lock_memory() {
+SetupStatus lock_memory() {
   if (::mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
     const int err = errno;
     return failed("mlockall", err);

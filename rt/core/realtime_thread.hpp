@@ -20,16 +20,17 @@ struct ThreadSetup {
   std::size_t stack_prefault = std::size_t{64} * 1024;  // bytes of stack touched so they never page-fault
 };
 
-struct StepResult {
+/// The outcome of one OS setup call: ok, or the reason it failed.
+struct SetupStatus {
   bool ok = true;
   std::string reason;  // empty when ok
 };
 
 struct SetupReport {
-  StepResult name;
-  StepResult affinity;
-  StepResult scheduler;
-  StepResult prefault;
+  SetupStatus name;
+  SetupStatus affinity;
+  SetupStatus scheduler;
+  SetupStatus prefault;
   /// True when the thread got the SCHED_FIFO priority it asked for (or asked for none).
   [[nodiscard]] bool realtime() const noexcept { return scheduler.ok; }
   /// "name ok, affinity cpu1 ok, SCHED_FIFO 80 failed: Operation not permitted, ..."
@@ -41,7 +42,7 @@ SetupReport configure_current_thread(const ThreadSetup& setup);
 
 /// mlockall(MCL_CURRENT | MCL_FUTURE), so no page of the process is ever swapped or faulted
 /// in lazily during a cycle.
-StepResult lock_memory();
+SetupStatus lock_memory();
 
 /// Records that real-time scheduling could not be had. Prints one warning per process (the
 /// first reason) to stderr; later calls only count. Thread safe; not RT.
