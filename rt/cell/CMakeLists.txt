@@ -23,7 +23,11 @@ add_library(rac_cell STATIC
   insertion/contact_cues.cpp
   insertion/exploration.cpp
   insertion/insertion_procedure.cpp
+  insertion/insertion_report.cpp
+  insertion/insertion_result.cpp
+  insertion/insertion_step.cpp
   insertion/learning_guards.cpp
+  insertion/motion_choice.cpp
   insertion/oscillation_detector.cpp
   faults/inject_spec.cpp
   safety/motion_envelope.cpp
