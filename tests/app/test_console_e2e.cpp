@@ -710,7 +710,7 @@ TEST_F(ConsoleEndToEnd, KbPathsOutsideTheKbDirectoryAndForeignFilesAreRefusedAnd
   const auto outside = dir_ / "absolute.csv";
   EXPECT_TRUE(reply("kb save " + outside.string()).starts_with(refused + outside.string()));
   EXPECT_FALSE(std::filesystem::exists(outside));
-  std::filesystem::create_symlink(dir_, kb_dir / "link");
+  std::filesystem::create_symlink(dir_.path(), kb_dir / "link");
   EXPECT_TRUE(reply("kb save link/through.csv").starts_with(refused + "link/through.csv'"));
   EXPECT_FALSE(std::filesystem::exists(dir_ / "through.csv"));
 
