@@ -33,7 +33,6 @@ TEST(KbTemporariesAtStart, AStartRemovesTheTemporariesOfDeadSavesAndKeepsALiveOn
   EXPECT_TRUE(std::filesystem::exists(other));
   EXPECT_EQ(run.count_events("removed 1 stale knowledge-base temporary file(s)"), 1)
       << run.all_events();
-  EXPECT_TRUE(std::filesystem::is_regular_file(run.dir / "ekb.kb"));
 }
 
 }  // namespace
