@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "rt/core/config/config_error.hpp"
+
 namespace rac::val {
 
 /// Base of every VAL-link error; what() names the device, field or value and the reason.
@@ -38,10 +40,8 @@ class PeerGoneError : public SupervisorError {
   using SupervisorError::SupervisorError;
 };
 
-/// A bad fault-injection specification or simulator option.
-class ConfigError : public ValError {
- public:
-  using ValError::ValError;
-};
+/// A bad fault-injection specification or simulator option is the product's one ConfigError
+/// (not a ValError: it is bad input, not a failure of the link).
+using config::ConfigError;
 
 }  // namespace rac::val

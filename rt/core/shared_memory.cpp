@@ -25,8 +25,8 @@ struct FdGuard {
 
 }  // namespace
 
-Mapping::Mapping(void* base, std::size_t base_len, void* data, std::size_t size,
-                 std::string name, bool owns_name) noexcept
+Mapping::Mapping(void* base, std::size_t base_len, void* data, std::size_t size, std::string name,
+                 bool owns_name) noexcept
     : base_(base),
       base_len_(base_len),
       data_(data),
@@ -110,14 +110,14 @@ Mapping Mapping::map_file(const std::string& path, std::size_t offset, std::size
   struct stat st {};
   // sysfs resource files report their size; a regular test file must be large enough.
   if (::fstat(fd, &st) != 0 || static_cast<std::size_t>(st.st_size) < offset + size) {
-    throw SharedMemoryError(path + " is smaller than offset " + std::to_string(offset) +
-                            " + " + std::to_string(size) + " bytes");
+    throw SharedMemoryError(path + " is smaller than offset " + std::to_string(offset) + " + " +
+                            std::to_string(size) + " bytes");
   }
   const auto page = static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
   const std::size_t base_off = offset - offset % page;
   const std::size_t len = size + (offset - base_off);
-  void* p = ::mmap(nullptr, len, PROT_READ | PROT_WRITE, MAP_SHARED, fd,
-                   static_cast<off_t>(base_off));
+  void* p =
+      ::mmap(nullptr, len, PROT_READ | PROT_WRITE, MAP_SHARED, fd, static_cast<off_t>(base_off));
   if (p == MAP_FAILED) {
     const int err = errno;
     throw SharedMemoryError("mmap(" + path + "): " + os_reason(err));
@@ -127,8 +127,18 @@ Mapping Mapping::map_file(const std::string& path, std::size_t offset, std::size
 
 std::string unique_shm_name(const std::string& what) {
   static std::atomic<unsigned> counter{0};
-  return "/rac-" + what + "-" + std::to_string(::getpid()) + "-" +
-         std::to_string(counter.fetch_add(1));
+  const std::string prefix = "/rac-" + what + "-" + std::to_string(::getpid()) + "-";
+  for (;;) {
+    std::string name = prefix + std::to_string(counter.fetch_add(1));
+    // A process killed before it unlinked its area leaves the name behind, and pids are
+    // reused: skip a name that exists rather than hand out one whose create must fail.
+    const int fd = ::shm_open(name.c_str(), O_RDONLY, 0);
+    if (fd >= 0) {
+      ::close(fd);
+      continue;
+    }
+    if (errno != EACCES) return name;  // ENOENT: free (anything else: the create names it)
+  }
 }
 
 }  // namespace rac::rt

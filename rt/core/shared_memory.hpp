@@ -57,7 +57,8 @@ class Mapping {
   bool owns_name_ = false;
 };
 
-/// A name no other process or test on this machine uses: "/rac-<what>-<pid>-<counter>".
+/// A name no other process or test on this machine uses: "/rac-<what>-<pid>-<counter>", the
+/// counter stepped past any name a dead process with the same pid left behind.
 std::string unique_shm_name(const std::string& what);
 
 }  // namespace rac::rt

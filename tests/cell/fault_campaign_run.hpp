@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -151,41 +152,60 @@ inline std::filesystem::path config_with(
   return dir;
 }
 
-// Why a real-clock run tells nothing about the host, or "" when it does: the simulated VAL
-// started cycles late (its CPU was taken), or it saw more late replies than the host itself
-// measured past its budget (the machine held a reply in the pty's transport, see
-// io/val/serial_line.hpp: the host answered in time).
-inline std::string machine_decided(const CampaignRun& run) {
+// Why the machine, not the code, decided a real-clock run; "" when it did not. Judged on the
+// run itself, from both ends of the link:
+//  - VAL started cycles late: its own thread was kept from its CPU (VAL's late_starts);
+//  - VAL saw more late replies than the host measured past its budget: the host answered in
+//    time and the transport (the pty's kernel worker, SCHED_OTHER) held the replies;
+//  - the host measured a late reply nobody staged while its ALTER thread ran without
+//    SCHED_FIFO (report rt.sched_fifo false): a loaded machine's scheduler, not the code.
+// An unstaged late reply the host measured with SCHED_FIFO is the code's: not excused. (The
+// host's turnaround runs from the request's last byte read to the reply's last byte written,
+// so its wake-up is not in it; under SCHED_FIFO only its own work and waits are.)
+inline std::string machine_stalled(const CampaignRun& run) {
   auto val = simulator_status(run);
-  const long long starts = val["late_starts"];
-  const long long val_late = val["late"];
   const long long host_late = run.report.at("alter").at("late").get<long long>();
-  if (starts == 0 && val_late <= host_late) return "";
-  return "VAL started " + std::to_string(starts) + " cycles late and saw " +
-         std::to_string(val_late) + " late replies where the host measured " +
-         std::to_string(host_late) + " past its budget (transport delay up to " +
-         std::to_string(val["late_delay_max_us"]) + " us)";
+  int unstaged = 0;
+  double worst_ms = 0;
+  for (const auto& f : run.faults("link_event", "late_reply")) {
+    if (f.at("injected") == true) continue;
+    ++unstaged;
+    worst_ms = std::max(worst_ms, f.at("value").is_number() ? f.at("value").get<double>() : 0.0);
+  }
+  std::ostringstream why;
+  if (val["late_starts"] > 0) {
+    why << "the simulated VAL started " << val["late_starts"] << " cycles late (its thread waited "
+        << "for a CPU; its lag up to " << val["sim_lag_max_us"] << " us); ";
+  }
+  if (val["late"] > host_late) {
+    why << "VAL saw " << val["late"] << " late replies where the host measured " << host_late
+        << " past its budget: the transport held replies sent in time (up to "
+        << val["late_delay_max_us"] << " us beyond the wire); ";
+  }
+  if (unstaged > 0 && run.report.at("rt").at("sched_fifo") == false) {
+    why << "the host's ALTER thread ran without SCHED_FIFO and replied late " << unstaged
+        << " times nobody staged (up to " << worst_ms << " ms); ";
+  }
+  return why.str();
 }
 
-// alter-stall acts in real time. A run the machine decided (above) tells nothing about the
-// host: run again, twice at most, then skip saying why.
-inline std::unique_ptr<CampaignRun> real_clock_run(const std::string& injects, std::string& why) {
+// alter-stall acts in real time: one run, judged on itself (above). A run the machine decided
+// tells nothing about the host, and the test says so instead of passing or failing.
+inline std::unique_ptr<CampaignRun> real_clock_run(const std::string& injects) {
   static rac::test::TempDir cfg;
   static const auto config = config_with(
       cfg, {{"max_steps = 400", "max_steps = 6"}, {"stale_cycles = 40 ", "stale_cycles = 800 "}});
-  for (int i = 0; i < 3; ++i) {
-    auto run = std::make_unique<CampaignRun>();
-    run_campaign(*run, "circular-chamfered", "--clock real --insertions 1 " + injects, config);
-    if (!run->report.contains("alter")) return run;  // the test's assertions say what failed
-    why = machine_decided(*run);
-    if (why.empty()) return run;
-  }
-  return nullptr;
+  auto run = std::make_unique<CampaignRun>();
+  run_campaign(*run, "circular-chamfered", "--clock real --insertions 1 " + injects, config);
+  return run;
 }
 
-#define RAC_REAL_CLOCK_RUN(run, injects)         \
-  std::string why;                               \
-  const auto run = real_clock_run(injects, why); \
-  if (!run) GTEST_SKIP() << "the machine decided all 3 runs; the last: " << why
+#define RAC_REAL_CLOCK_RUN(run, injects)                               \
+  const auto run = real_clock_run(injects);                            \
+  if (run->report.contains("alter")) {                                 \
+    if (const std::string why = machine_stalled(*run); !why.empty()) { \
+      GTEST_SKIP() << "the machine decided this run: " << why;         \
+    }                                                                  \
+  }
 
 }  // namespace rac::test::faults

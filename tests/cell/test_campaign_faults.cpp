@@ -74,43 +74,6 @@ void expect_one_repeat(const CampaignRun& run) {
   EXPECT_EQ(simulator_status(run).at("repeats"), 1);
 }
 
-// Why the machine, not the code, decided a real-clock run; "" when it did not. Judged on the
-// run itself, from both ends of the link:
-//  - VAL started cycles late: its own thread was kept from its CPU (VAL's late_starts);
-//  - VAL saw more late replies than the host measured past its budget: the host answered in
-//    time and the transport (the pty's kernel worker, SCHED_OTHER) held the replies;
-//  - the host measured a late reply nobody staged while its ALTER thread ran without
-//    SCHED_FIFO (report rt.sched_fifo false): a loaded machine's scheduler, not the code.
-// An unstaged late reply the host measured with SCHED_FIFO is the code's: not excused. (The
-// host's turnaround runs from the request's last byte read to the reply's last byte written,
-// so its wake-up is not in it; under SCHED_FIFO only its own work and waits are.)
-std::string machine_stalled(const CampaignRun& run) {
-  auto val = simulator_status(run);
-  const long long host_late = run.report.at("alter").at("late").get<long long>();
-  int unstaged = 0;
-  double worst_ms = 0;
-  for (const auto& f : run.faults("link_event", "late_reply")) {
-    if (f.at("injected") == true) continue;
-    ++unstaged;
-    worst_ms = std::max(worst_ms, f.at("value").is_number() ? f.at("value").get<double>() : 0.0);
-  }
-  std::ostringstream why;
-  if (val["late_starts"] > 0) {
-    why << "the simulated VAL started " << val["late_starts"] << " cycles late (its thread waited "
-        << "for a CPU; its lag up to " << val["sim_lag_max_us"] << " us); ";
-  }
-  if (val["late"] > host_late) {
-    why << "VAL saw " << val["late"] << " late replies where the host measured " << host_late
-        << " past its budget: the transport held replies sent in time (up to "
-        << val["late_delay_max_us"] << " us beyond the wire); ";
-  }
-  if (unstaged > 0 && run.report.at("rt").at("sched_fifo") == false) {
-    why << "the host's ALTER thread ran without SCHED_FIFO and replied late " << unstaged
-        << " times nobody staged (up to " << worst_ms << " ms); ";
-  }
-  return why.str();
-}
-
 // A result the procedure reaches on its own (not a safe state).
 bool proper(const json& insertion) {
   static const std::set<std::string> kProper{"ok", "timeout", "oscillation"};

@@ -2,6 +2,7 @@
 
 #include <cstring>
 #include <fstream>
+#include <string>
 
 #include "rt/core/shared_memory.hpp"
 #include "tests/support/temp_dir.hpp"
@@ -19,6 +20,20 @@ TEST(SharedMemory, CreateOpenShareBytesAndUnlinkOnDestruction) {
     EXPECT_THROW(Mapping::create_shm(name, 4096), SharedMemoryError);  // exclusive
   }
   EXPECT_THROW(Mapping::open_shm(name, 4096), SharedMemoryError);  // gone
+}
+
+// A process killed before it unlinked its area leaves the name behind; when its pid comes round
+// again the next name must not be that one (a stress run's cellsim failed on
+// "shm_open(/rac-clock-8285-1, create): File exists").
+TEST(SharedMemory, ANameLeftByADeadProcessWithThisPidIsNotHandedOutAgain) {
+  const std::string first = rac::rt::unique_shm_name("stale");
+  const auto dash = first.rfind('-');
+  const std::string next =
+      first.substr(0, dash + 1) + std::to_string(std::stoul(first.substr(dash + 1)) + 1);
+  Mapping left_behind = Mapping::create_shm(next, 64);
+  const std::string name = rac::rt::unique_shm_name("stale");
+  EXPECT_NE(name, next);
+  EXPECT_NO_THROW(Mapping::create_shm(name, 64)) << name;
 }
 
 TEST(SharedMemory, OpenRejectsASegmentThatIsTooSmall) {

@@ -15,12 +15,9 @@
 #include <stdexcept>
 #include <string>
 
-namespace rac::config {
+#include "rt/core/config/config_error.hpp"
 
-class ConfigError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+namespace rac::config {
 
 /// "integer 5", "string \"one\"", "float 2.5", "a table", ... (printable, cut at 40 bytes).
 std::string describe_value(const toml::node& node);
