@@ -49,6 +49,7 @@ set_property(SOURCE config/rac_config.cpp APPEND PROPERTY COMPILE_DEFINITIONS
              RAC_BUILD_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 add_subdirectory(sampler)  # the 8 kHz JR3 sampler loop
 add_subdirectory(alter)    # the 28 ms ALTER scheduler
+add_subdirectory(nnc_worker)  # the NNC worker thread that runs the insertions
 add_subdirectory(recording)  # the sampler stream's recorder and replay check
 add_subdirectory(desk)     # rac_desk: the browser view (rac run --desk)
 

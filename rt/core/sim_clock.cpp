@@ -130,6 +130,33 @@ SimClock::Registration SimClock::register_thread(int rank) {
 
 bool SimClock::registered_here() const noexcept { return tl_shared == shared() && tl_slot >= 0; }
 
+// The slot's wake_at is not touched: it says "running" while the lender runs, while the
+// borrower runs, and in between (the hand-over is ordered by the borrower's own queue).
+std::optional<SimClock::SlotLoan> SimClock::lend_slot() noexcept {
+  if (!registered_here()) return std::nullopt;
+  const SlotLoan loan{tl_slot};
+  tl_shared = nullptr;
+  tl_slot = -1;
+  return loan;
+}
+
+void SimClock::borrow_slot(SlotLoan loan) {
+  if (tl_shared != nullptr) throw std::runtime_error("thread already registered on a SimClock");
+  tl_shared = shared();
+  tl_slot = loan.slot;
+}
+
+void SimClock::return_slot() noexcept {
+  if (!registered_here()) return;
+  tl_shared = nullptr;
+  tl_slot = -1;
+}
+
+void SimClock::take_back_slot(SlotLoan loan) noexcept {
+  tl_shared = shared();
+  tl_slot = loan.slot;
+}
+
 bool SimClock::wait_until_quiescent(Nanos real_timeout) noexcept {
   Shared* s = shared();
   const Nanos give_up = real_clock().now() + real_timeout;

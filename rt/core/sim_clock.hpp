@@ -91,6 +91,25 @@ class SimClock final : public Clock {
   /// Whether the calling thread holds a participant slot on this clock.
   [[nodiscard]] bool registered_here() const noexcept;
 
+  /// A participant's slot lent by one thread to another (the NNC worker runs a campaign's
+  /// insertion on the campaign thread's slot while that thread waits for it off the clock).
+  /// The slot says "running" throughout the hand-over, so the master sees the one participant
+  /// it always saw: the lender's wait neither holds simulated time still nor lets it move,
+  /// and the borrower's sleeps are the lender's. Not RT (a few thread-local writes).
+  struct SlotLoan {
+    int slot = -1;
+  };
+  /// Lender, while registered and running: the slot is no longer the calling thread's (it
+  /// must not sleep on the clock until take_back_slot). nullopt when it is not registered.
+  [[nodiscard]] std::optional<SlotLoan> lend_slot() noexcept;
+  /// Borrower: the lent slot is the calling thread's until return_slot (its sleeps count).
+  /// @throw std::runtime_error when the calling thread is registered already.
+  void borrow_slot(SlotLoan loan);
+  /// Borrower, while running: gives the slot back (the lender takes it with take_back_slot).
+  void return_slot() noexcept;
+  /// Lender, once the borrower returned it: the slot is the calling thread's again.
+  void take_back_slot(SlotLoan loan) noexcept;
+
   // ---- master side (one thread of the simulator) ----
 
   /// Waits (in real time, up to `real_timeout`) until every registered participant sleeps

@@ -40,3 +40,8 @@ rac_add_gtest(rac_test_cell_sim_clock_stalls
   SOURCES test_sim_clock_stalls.cpp
   LIBS nlohmann_json::nlohmann_json LABELS "integration;slow" TIMEOUT 600)
 add_dependencies(rac_test_cell_sim_clock_stalls rac cellsim)
+# The NNC worker thread (rt/cell/nnc_worker): its own thread and scheduling, order, errors,
+# stop with work in flight, no allocation on the queue path, the lock-step slot hand-over.
+rac_add_gtest(rac_test_cell_nnc_worker
+  SOURCES test_nnc_worker.cpp
+  LIBS rac_cell LABELS "unit;concurrency")

@@ -11,6 +11,7 @@
 #include "rt/cell/controller/fault_records.hpp"
 #include "rt/cell/controller/supervisor_contact_probe.hpp"
 #include "rt/cell/insertion/insertion_procedure.hpp"
+#include "rt/cell/nnc_worker/nnc_worker.hpp"
 #include "rt/cell/safety/safety_table.hpp"
 #include "rt/core/realtime_thread.hpp"
 #include "rt/core/sim_clock.hpp"
@@ -190,6 +191,10 @@ CellController::CellController(const RacConfig& config, CellProfile profile,
       commands_, completions_, link_status_, safety_, clock_,
       10 * rt::from_millis(config.alter.period_ms), config.envelope, config.alter.max_linear_mm,
       config.alter.max_angular_deg);
+  auto* lockstep = dynamic_cast<rt::SimClock*>(&clock_);
+  nnc_worker_ = std::make_unique<NncWorker>(
+      nnc_worker_setup(config.threads, links_.simulated && lockstep != nullptr), lockstep,
+      [this](const InsertionPlan& plan, int index) { return insert_now(plan, index); });
 }
 
 CellController::~CellController() { stop(); }
@@ -636,7 +641,7 @@ void CellController::close_insertion_span() {
 InsertionReport CellController::insert(const InsertionPlan& plan, int index) {
   open_insertion_span(index);
   try {
-    InsertionReport report = insert_now(plan, index);
+    InsertionReport report = nnc_worker_->run(plan, index);  // insert_now on the NNC worker
     close_insertion_span();
     return report;
   } catch (...) {

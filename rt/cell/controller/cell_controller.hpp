@@ -3,7 +3,7 @@
 //
 //   [sampler thread]  8 kHz, SamplerThread over Sampler (JR3 data area)
 //        │ telemetry ring → drain thread      capture feed → SteadyStateCapture (worker)
-//   [NNC worker]      the caller's thread: run_insertion() with SamplerSensorPort and
+//   [NNC worker]      rac-nnc (rt/cell/nnc_worker): insert()'s run_insertion() with SamplerSensorPort and
 //        │            AlterMotionPort around the NncController
 //        │ SpscChannel<MotionCommand> ▼        ▲ SpscChannel<MotionCompletion>
 //   [ALTER thread]    AlterScheduler on the ALTER line (isolated core, highest priority)
@@ -65,6 +65,8 @@
 #include "rt/core/sim_clock.hpp"
 
 namespace rac::cell {
+
+class NncWorker;  // rt/cell/nnc_worker/nnc_worker.hpp
 
 /// What the controller runs on.
 struct CellLinks {
@@ -299,6 +301,7 @@ class CellController {
   [[nodiscard]] RecordingSetup recording_setup() const;
   Recorder recorder_{[this] { return recording_setup(); },  // fed by the drain thread
                      [this] { return sampler_.telemetry().drops(); }};
+  std::unique_ptr<NncWorker> nnc_worker_;  // runs insert_now; last: stopped first
 };
 
 }  // namespace rac::cell
