@@ -3,7 +3,7 @@
 //
 //   [sampler thread]  8 kHz, SamplerThread over Sampler (JR3 data area)
 //        │ telemetry ring → drain thread      capture feed → SteadyStateCapture (worker)
-//   [NNC worker]      rac-nnc (rt/cell/nnc_worker): insert()'s run_insertion() with SamplerSensorPort and
+//   [NNC worker]      rac-nnc (rt/cell/nnc_worker): run_insertion() with SamplerSensorPort and
 //        │            AlterMotionPort around the NncController
 //        │ SpscChannel<MotionCommand> ▼        ▲ SpscChannel<MotionCompletion>
 //   [ALTER thread]    AlterScheduler on the ALTER line (isolated core, highest priority)
