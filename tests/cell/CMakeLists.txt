@@ -45,3 +45,9 @@ add_dependencies(rac_test_cell_sim_clock_stalls rac cellsim)
 rac_add_gtest(rac_test_cell_nnc_worker
   SOURCES test_nnc_worker.cpp
   LIBS rac_cell LABELS "unit;concurrency")
+# The NNC worker inside the controller on the simulated cell, in-process: the insertion runs
+# on rac-nnc for a campaign's thread and for a console job's; the e-stop ends it meanwhile.
+rac_add_gtest(rac_test_cell_nnc_worker_cell
+  SOURCES test_nnc_worker_cell.cpp
+  LIBS rac_cell LABELS "integration" TIMEOUT 300)
+add_dependencies(rac_test_cell_nnc_worker_cell cellsim)
