@@ -107,7 +107,7 @@ class NncWorker {
 
   rt::SimClock* lockstep_;
   Job job_;
-  rt::SpscChannel<Request> requests_{kQueueDepth + 1};  // + the stop request
+  rt::SpscChannel<Request> requests_{kQueueDepth};
   rt::SpscChannel<Result> results_{kQueueDepth};
   std::counting_semaphore<> request_ready_{0};
   std::counting_semaphore<> result_ready_{0};
