@@ -54,13 +54,15 @@ NncWorker::Result NncWorker::execute(const Request& request) const {
   result.loan = request.loan;
   // The requester's slot is this thread's while the job runs; returned before the result
   // goes out, so the requester can take it back as soon as it sees the result.
-  if (request.loan) lockstep_->borrow_slot(*request.loan);
+  bool borrowed = false;
   try {
+    if (request.loan) lockstep_->borrow_slot(*request.loan);
+    borrowed = request.loan.has_value();
     result.report = job_(*request.plan, request.index);
   } catch (...) {
     result.error = std::current_exception();
   }
-  if (request.loan) lockstep_->return_slot();
+  if (borrowed) lockstep_->return_slot();
   return result;
 }
 
