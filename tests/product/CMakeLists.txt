@@ -1,3 +1,10 @@
+# The shape rules of rt/cell (issue #15, scripts/check-structure): no folder cycle, no file over
+# 400 lines, no function over 60. Its own tests build a small tree for each rule and show it fail.
+add_test(NAME rac_check_structure_self_test
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_check_structure.py
+                 ${PROJECT_SOURCE_DIR}/scripts/check-structure)
+set_tests_properties(rac_check_structure_self_test PROPERTIES LABELS "unit" TIMEOUT 120)
+
 # No product target compiles simulator code (issue #15): a build of the product's libraries and
 # executables is asked of Ninja (`ninja -t commands`: every command that build runs, through
 # every library linked), and none of its compile commands may name a source of a simulator
