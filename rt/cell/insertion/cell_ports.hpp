@@ -8,11 +8,11 @@
 #include <string>
 
 #include "nnc/wrench.hpp"
+#include "rt/cell/arm/arm_pose.hpp"
 
 namespace rac::cell {
 
-using Wrench = nnc::Wrench;                // fx fy fz [lb], mx my mz [lb·in]
-using Pose = Eigen::Matrix<double, 6, 1>;  // x y z [mm], rx ry rz [deg] as VAL reports it
+using Wrench = nnc::Wrench;  // fx fy fz [lb], mx my mz [lb·in]
 
 /// The spatial pattern after a move: the steady wrench, its spread over the capture window,
 /// and the largest force magnitude seen while the arm moved (the sampler watches every sample).

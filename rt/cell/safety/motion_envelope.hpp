@@ -15,7 +15,7 @@
 #include <cstdint>
 #include <optional>
 
-#include "rt/cell/insertion/cell_ports.hpp"
+#include "rt/cell/arm/arm_pose.hpp"
 
 namespace rac::cell {
 
