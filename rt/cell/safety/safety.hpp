@@ -4,23 +4,25 @@
 // Every condition that must stop the arm trips a cause here: the force or moment limit, a
 // sensor fault, an ALTER abort or near-miss streak, a broken or silent link, the operator's
 // stop or e-stop, an e-stop on VAL's side, a knowledge base error, a move that would leave
-// the motion envelope. Who trips each, what it does, what clears it and what it is called
-// is one table, rt/cell/safety/safety_table.hpp. While any cause is active the cell is in
-// its safe state: the sampler thread evaluates the table every cycle (125 us) and sets the
-// ALTER scheduler's safe state from the active causes' rows (the scheduler itself never looks
-// at Safety: it reads its own safe-state flag when it prepares each reply); the NNC worker
-// sees motion_allowed() false before its next step and its motion port takes no new move;
-// the drain thread logs the event with its cause and the console tells the operator. No
+// the motion envelope, the selection's error-recovery limit. Who trips each, what it does, what
+// clears it and what it is called is one table, rt/cell/safety/safety_table.hpp. While any cause is
+// active the cell is in its safe state: the sampler thread evaluates the table every cycle (125 us)
+// and sets the ALTER scheduler's safe state from the active causes' rows (the scheduler itself
+// never looks at Safety: it reads its own safe-state flag when it prepares each reply); the
+// insertion step (insertion_step.cpp) sees motion_allowed() false before its next move and the
+// motion port (AlterMotionPort) takes no new move; the drain thread logs the event with its cause,
+// and the console refuses commands that move the arm, naming the active causes. No
 // cause touches the knowledge base (the EKB is saved after every accepted pattern, before
 // the next motion), so none loses it.
 //
 // Leaving the safe state is the operator's `reset`, and only for causes whose condition is
-// gone (reset() asks a CauseCheck for each one; CellController::reset answers from each
-// cause's row, condition_gone()).
+// gone (reset() asks a CauseCheck for each one; the cell's reset answers from each cause's
+// row, condition_gone() in safety_table.hpp).
 //
 // Thread rules: trip() is wait-free and allocation-free, callable from any thread including
-// the RT loops. motion_allowed()/active() likewise. reset() and the event reader are for the
-// non-RT supervisor thread. Each cause keeps its own latched record (first trip time, value,
+// the RT loops. motion_allowed()/active() likewise. reset() is for the non-RT supervisor
+// thread (it allocates its result and calls the CauseCheck); snapshot() and describe_active()
+// are for non-RT readers. Each cause keeps its own latched record (first trip time, value,
 // count), so several RT threads can trip at once without a shared queue.
 #include <array>
 #include <atomic>

@@ -21,8 +21,9 @@
 //
 // Threads: step() from the sampler thread only (one thread). request_*() from any one other
 // thread (lock-free counters the next step picks up). telemetry()/latest() consumers from one
-// other thread each. RT: step() never allocates, locks, logs or makes a syscall (proved by
-// tests/jr3/test_sampler_no_alloc.cpp); it costs well under 2 µs (bench/jr3). Construction
+// other thread each. RT: step() never allocates, locks, logs or makes a syscall (the
+// allocations are counted by tests/jr3/test_sampler.cpp, SamplerNoAlloc); it costs well under
+// 2 µs (bench/jr3). Construction
 // allocates the rings (setup time) and throws SamplerConfigError on a bad config.
 #include <atomic>
 #include <cstdint>
