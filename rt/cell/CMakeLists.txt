@@ -6,8 +6,11 @@ add_library(rac_cell STATIC
   campaign/campaign_plots.cpp
   campaign/campaign_report.cpp
   campaign/campaign_runner.cpp
+  campaign/campaign_summary.cpp
   campaign/fault_record.cpp
   campaign/cellsim_process.cpp
+  campaign/report_comparison.cpp
+  campaign/report_reader.cpp
   campaign/run_identity.cpp
   campaign/simulated_cell.cpp
   config/kb_paths.cpp

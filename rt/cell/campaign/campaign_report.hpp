@@ -81,11 +81,13 @@ struct CampaignSummary {
   GroupSummary overall;  // every insertion
 };
 
+// The summary (campaign_summary.cpp).
 [[nodiscard]] CampaignSummary summarise(const CampaignReport& report);
 /// Summarises any set of insertions as one group called `name`.
 [[nodiscard]] GroupSummary summarise_group(const std::string& name,
                                            const std::vector<const InsertionReport*>& insertions);
 
+// The report's JSON and table (campaign_report.cpp).
 /// The report as JSON text (pretty-printed), with its "summary" object.
 std::string to_json(const CampaignReport& report);
 /// The original's table: insertion, offset, learning, new patterns, alignment motions, total
@@ -96,6 +98,10 @@ void print_table(std::ostream& out, const CampaignReport& report,
 /// The summary table alone (success rate, failure causes, mean motions, forces).
 void print_summary(std::ostream& out, const CampaignSummary& summary,
                    DisplayUnits units = DisplayUnits::kImperial);
+/// "(dx, dy, drz)", two decimals: an offset as group names and the comparison show it.
+[[nodiscard]] std::string offset_text(const std::array<double, 3>& offset);
+
+// Reading a report back (report_reader.cpp).
 
 /// A report file that cannot be read back: the message names the file, the key and the
 /// problem ("a.json: insertions[3].result: missing").
@@ -110,6 +116,7 @@ class ReportError : public std::runtime_error {
 /// parse_report() on a file's contents. @throw ReportError (also for a missing file)
 [[nodiscard]] CampaignReport load_report(const std::filesystem::path& file);
 
+// Two reports side by side (report_comparison.cpp).
 /// B's figure relative to A's (B / A); empty when A's is 0 (no meaningful ratio).
 [[nodiscard]] std::optional<double> ratio(double b, double a);
 
@@ -134,6 +141,7 @@ void print_comparison(std::ostream& out, const CampaignReport& a, const std::str
                       const CampaignReport& b, const std::string& b_label,
                       const ReportComparison& comparison,
                       DisplayUnits units = DisplayUnits::kImperial);
+// Writing a campaign's files (campaign_report.cpp, with to_json and print_table).
 /// Writes `text` to `file` atomically (temp file, fsync, rename). @throw std::runtime_error
 void write_file_atomically(const std::filesystem::path& file, const std::string& text);
 /// One CSV per insertion with every step (time, motion, wrench before/after, F, decision,
