@@ -55,7 +55,7 @@ add_subdirectory(alter)    # the 28 ms ALTER scheduler
 add_subdirectory(recording)  # the sampler stream's recorder and replay check
 add_subdirectory(desk)     # rac_desk: the browser view (rac run --desk)
 
-add_executable(rac app/rac_main.cpp app/campaign_command.cpp app/compare_command.cpp app/console_commands.cpp app/console_control.cpp app/console_kb.cpp app/console_queries.cpp app/plot_command.cpp app/record_commands.cpp app/replay_command.cpp app/run_command.cpp app/service_notifier.cpp)
+add_executable(rac app/rac_main.cpp app/campaign_command.cpp app/compare_command.cpp app/console_commands.cpp app/console_control.cpp app/console_kb.cpp app/console_motion.cpp app/console_queries.cpp app/plot_command.cpp app/record_commands.cpp app/replay_command.cpp app/run_command.cpp app/service_notifier.cpp)
 target_link_libraries(rac PRIVATE rac_cell rac_desk CLI11::CLI11 PkgConfig::LIBSYSTEMD rac_warnings)
 
 add_executable(rac-latency tools/rac_latency.cpp)
