@@ -1,9 +1,10 @@
 # rac_desk: the cell desk, a live browser view of the cell served by the daemon (issue 18).
-# Boost.Beast is compiled in desk_server.cpp only.
+# Boost.Beast is compiled in desk_server.cpp and desk_http_session.cpp only.
 add_library(rac_desk STATIC
   desk_assets.cpp
   desk_endpoint.cpp
   desk_feed.cpp
+  desk_http_session.cpp
   desk_protocol.cpp
   desk_server.cpp
   desk_status.cpp

@@ -1,7 +1,7 @@
 #pragma once
 // The desk's server: one page (the static files of DeskAssets) and one WebSocket stream
-// (/ws) on its own non-RT thread, with Boost.Beast. Beast stays inside desk_server.cpp: this
-// header names none of it.
+// (/ws) on its own non-RT thread, with Boost.Beast. Beast stays inside desk_server.cpp and
+// desk_http_session.cpp (through desk_server_impl.hpp): this header names none of it.
 //
 // Every 10 ms (tick) the desk thread takes what the DeskFeed gathered — decimated wrench
 // buckets, events, steps, campaign rows — and sends it to every browser; every 250 ms it adds
@@ -76,7 +76,7 @@ class DeskServer {
   [[nodiscard]] std::uint16_t port() const noexcept;
   [[nodiscard]] DeskStats stats() const noexcept;
 
-  struct Impl;  // desk_server.cpp only (its sessions use it)
+  struct Impl;  // desk_server_impl.hpp: the server and its sessions only
 
  private:
   std::unique_ptr<Impl> impl_;
