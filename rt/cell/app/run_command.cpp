@@ -91,6 +91,134 @@ void start_recording(CellController& cell, const std::string& dir) {
   }
 }
 
+// A restarted daemon never moves by itself: it holds until the operator's reset.
+void hold_after_unclean_stop(CellController& cell, const std::string& out_dir) {
+  cell.safety().trip(SafetyCause::kOperatorStop, cell.clock().now());
+  std::cerr << "rac: the last daemon did not stop cleanly (" << out_dir
+            << "/rac.running was left): holding in the safe state until the operator's reset"
+            << std::endl;
+}
+
+// The console's listeners: --socket, else rac.toml's console.socket; TCP on loopback when
+// console.tcp_port is set.
+console::ServerConfig console_server_config(const std::string& socket_option,
+                                            const ConsoleConfig& c) {
+  console::ServerConfig server_config;
+  if (!socket_option.empty()) {
+    server_config.socket_path = socket_option;
+  } else if (!c.socket.empty()) {
+    server_config.socket_path = c.socket;
+  }
+  if (c.tcp_port != 0) {
+    server_config.tcp =
+        console::TcpListenerConfig{"127.0.0.1", static_cast<std::uint16_t>(c.tcp_port), c.token};
+  }
+  return server_config;
+}
+
+// The desk's server settings: where it listens, its token, the limits its page draws.
+desk::DeskServerConfig desk_config(const desk::DeskEndpoint& at, const std::string& token,
+                                   const SensorConfig& sensor) {
+  desk::DeskServerConfig dc;
+  dc.endpoint = at;
+  dc.token = token;
+  dc.limits.force_lb = sensor.force_limit_lb;
+  dc.limits.moment_lbin = sensor.moment_limit_lbin;
+  dc.limits.token_set = !token.empty();
+  return dc;
+}
+
+// Starts the desk: its page, its stream fed by the drain (the cell's observer), its commands
+// through `registry`.
+std::unique_ptr<desk::DeskServer> start_desk(const desk::DeskServerConfig& dc, desk::DeskFeed& feed,
+                                             console::CommandRegistry& registry,
+                                             CellController& cell) {
+  auto desk_server = std::make_unique<desk::DeskServer>(
+      dc, feed, desk::DeskAssets::load(desk::DeskAssets::find_www()),
+      desk::DeskHooks{[&cell] { return desk::status_message(cell); },
+                      [&registry](std::span<const std::string> words) {
+                        return registry.dispatch(words, kDeskClient);
+                      }});
+  cell.set_observer(&feed);
+  desk_server->start();
+  std::cout << "rac: desk on http://" << dc.endpoint.address << ":" << desk_server->port() << "/"
+            << std::endl;
+  return desk_server;
+}
+
+// The console's run-time state at start-up: where its files go, the knowledge base it shows.
+void start_session(ConsoleSession& session, CellController& cell,
+                   const std::filesystem::path& config_dir, const std::string& out_dir,
+                   const std::string& units, const std::filesystem::path& kb_file) {
+  session.config_dir = config_dir;
+  session.out_dir = out_dir;
+  session.kb_dir = out_dir;  // where the EKB is saved: the console's KB directory
+  session.units = parse_units(units);
+  session.kb_file = kb_file;
+  refresh_kb_view(cell, session, "start-up");
+}
+
+// What the console and the desk serve, made by RunCommand::run.
+struct Served {
+  CellController& cell;
+  const RacConfig& config;
+  std::filesystem::path config_dir;
+  std::string out_dir, units, socket;
+  std::optional<desk::DeskEndpoint> desk_at;  // nullopt: no desk
+  desk::DeskFeed* desk_feed;                  // the cell's observer when the desk is on
+  std::string desk_token;
+  bool restarted;  // the last daemon did not stop cleanly
+};
+
+// Serves the console (and the desk) until SIGINT or SIGTERM, then stops them and the cell, in
+// that order.
+void serve_until_signal(const Served& d, const sigset_t& stop_signals, ServiceNotifier& systemd) {
+  console::ServerConfig server_config = console_server_config(d.socket, d.config.console);
+  // The session outlives the job runner (jobs read it) and the server outlives both (jobs
+  // publish their end through it).
+  std::unique_ptr<console::ConsoleServer> server;
+  ConsoleSession session;
+  start_session(session, d.cell, d.config_dir, d.out_dir, d.units, d.config_dir / d.config.nnc.kb);
+  console::JobRunner jobs(
+      [&server, &session, &cell = d.cell](std::string_view topic, std::string_view text) {
+        if (session.record_job(topic, text))
+          refresh_kb_view(cell, session, "the end of job " + std::string(topic));
+        if (server) server->publish_event(topic, text);
+      });
+  console::CommandRegistry registry;
+  register_console_commands(registry, d.cell, jobs, session);
+  // A client that disconnects gives control up; the cell stays as it is (console_control.hpp).
+  server_config.on_disconnect = [&session, &jobs](console::ClientId id) {
+    console_client_left(session, jobs, id);
+  };
+  server = std::make_unique<console::ConsoleServer>(server_config, std::move(registry));
+  d.cell.set_event_sink(
+      [&server](const std::string& line) { server->publish_event("fault", line); });
+  server->start();
+  // The desk's commands go through a registry of the same commands (one set of rules); the
+  // desk only decides which of them the page may send (desk_protocol.hpp).
+  console::CommandRegistry desk_registry;
+  std::unique_ptr<desk::DeskServer> desk_server;
+  if (d.desk_at) {
+    register_console_commands(desk_registry, d.cell, jobs, session);
+    desk_server = start_desk(desk_config(*d.desk_at, d.desk_token, d.config.sensor), *d.desk_feed,
+                             desk_registry, d.cell);
+  }
+  std::cout << "rac: console on " << server->socket_path().string() << "; " << d.cell.status_line()
+            << std::endl;
+  systemd.ready("console on " + server->socket_path().string() +
+                (d.restarted ? "; restarted: safe state until reset" : ""));
+  int sig = 0;
+  sigwait(&stop_signals, &sig);
+  std::cout << "rac: signal " << sig << ", stopping" << std::endl;
+  systemd.stopping();
+  d.cell.set_event_sink({});
+  if (desk_server) desk_server->stop();
+  jobs.request_stop();
+  server->stop();
+  d.cell.stop();
+}
+
 }  // namespace
 
 void RunCommand::add_to(CLI::App& app) {
@@ -134,7 +262,8 @@ int RunCommand::run() {
         nnc::load_knowledge_base(config_dir / config.nnc.kb, profile.learning.kb_capacity);
     std::unique_ptr<SimulatedCell> sim;
     std::optional<jr3::MappedArea> jr3;
-    if (out_dir_.empty()) out_dir_ = (std::filesystem::path(config.telemetry.dir) / "daemon").string();
+    if (out_dir_.empty())
+      out_dir_ = (std::filesystem::path(config.telemetry.dir) / "daemon").string();
     std::filesystem::create_directories(out_dir_);
     if (config.sensor.source == "sim") {
       sim = std::make_unique<SimulatedCell>(
@@ -149,87 +278,12 @@ int RunCommand::run() {
     if (!record_dir_.empty()) start_recording(cell, record_dir_);  // before the first cycle
     const RunningMarker running(std::filesystem::path(out_dir_) / "rac.running");
     cell.start();
-    if (running.last_stop_was_unclean()) {
-      // A restarted daemon never moves by itself: it holds until the operator's reset.
-      cell.safety().trip(SafetyCause::kOperatorStop, cell.clock().now());
-      std::cerr << "rac: the last daemon did not stop cleanly (" << out_dir_
-                << "/rac.running was left): holding in the safe state until the operator's reset"
-                << std::endl;
-    }
+    if (running.last_stop_was_unclean()) hold_after_unclean_stop(cell, out_dir_);
     if (sim) (void)cell.supervisor("CALIBRATE");
 
-    console::ServerConfig server_config;
-    if (!socket_.empty()) {
-      server_config.socket_path = socket_;
-    } else if (!config.console.socket.empty()) {
-      server_config.socket_path = config.console.socket;
-    }
-    if (config.console.tcp_port != 0) {
-      server_config.tcp = console::TcpListenerConfig{
-          "127.0.0.1", static_cast<std::uint16_t>(config.console.tcp_port), config.console.token};
-    }
-    // The session outlives the job runner (jobs read it) and the server outlives both (jobs
-    // publish their end through it).
-    std::unique_ptr<console::ConsoleServer> server;
-    ConsoleSession session;
-    session.config_dir = config_dir;
-    session.out_dir = out_dir_;
-    session.kb_dir = out_dir_;  // where the EKB is saved: the console's KB directory
-    session.units = parse_units(units_);
-    session.kb_file = config_dir / config.nnc.kb;
-    refresh_kb_view(cell, session, "start-up");
-    console::JobRunner jobs(
-        [&server, &session, &cell](std::string_view topic, std::string_view text) {
-          if (session.record_job(topic, text))
-            refresh_kb_view(cell, session, "the end of job " + std::string(topic));
-          if (server) server->publish_event(topic, text);
-        });
-    console::CommandRegistry registry;
-    register_console_commands(registry, cell, jobs, session);
-    // A client that disconnects gives control up; the cell stays as it is (console_control.hpp).
-    server_config.on_disconnect = [&session, &jobs](console::ClientId id) {
-      console_client_left(session, jobs, id);
-    };
-    server = std::make_unique<console::ConsoleServer>(server_config, std::move(registry));
-    cell.set_event_sink(
-        [&server](const std::string& line) { server->publish_event("fault", line); });
-    server->start();
-    // The desk's commands go through a registry of the same commands (one set of rules); the
-    // desk only decides which of them the page may send (desk_protocol.hpp).
-    console::CommandRegistry desk_registry;
-    std::unique_ptr<desk::DeskServer> desk_server;
-    if (desk_at) {
-      register_console_commands(desk_registry, cell, jobs, session);
-      desk::DeskServerConfig dc;
-      dc.endpoint = *desk_at;
-      dc.token = desk_token;
-      dc.limits.force_lb = config.sensor.force_limit_lb;
-      dc.limits.moment_lbin = config.sensor.moment_limit_lbin;
-      dc.limits.token_set = !desk_token.empty();
-      desk_server = std::make_unique<desk::DeskServer>(
-          dc, *desk_feed, desk::DeskAssets::load(desk::DeskAssets::find_www()),
-          desk::DeskHooks{[&cell] { return desk::status_message(cell); },
-                          [&desk_registry](std::span<const std::string> words) {
-                            return desk_registry.dispatch(words, kDeskClient);
-                          }});
-      cell.set_observer(desk_feed.get());
-      desk_server->start();
-      std::cout << "rac: desk on http://" << desk_at->address << ":" << desk_server->port() << "/"
-                << std::endl;
-    }
-    std::cout << "rac: console on " << server->socket_path().string() << "; " << cell.status_line()
-              << std::endl;
-    systemd.ready("console on " + server->socket_path().string() +
-                  (running.last_stop_was_unclean() ? "; restarted: safe state until reset" : ""));
-    int sig = 0;
-    sigwait(&stop_signals, &sig);
-    std::cout << "rac: signal " << sig << ", stopping" << std::endl;
-    systemd.stopping();
-    cell.set_event_sink({});
-    if (desk_server) desk_server->stop();
-    jobs.request_stop();
-    server->stop();
-    cell.stop();
+    serve_until_signal({cell, config, config_dir, out_dir_, units_, socket_, desk_at,
+                        desk_feed.get(), desk_token, running.last_stop_was_unclean()},
+                       stop_signals, systemd);
     if (cell.recorder().active())
       std::cout << "rac: recorded " << recording_summary_text(cell.recorder().stop()) << std::endl;
     running.stopped_cleanly();

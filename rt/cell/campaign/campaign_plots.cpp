@@ -97,38 +97,41 @@ std::string quoted(const std::string& text) {
   return out + "\"";
 }
 
-std::filesystem::path plot_insertion(const std::filesystem::path& dir, const InsertionReport& ins,
-                                     const PlotOptions& o) {
-  char stem[64];
-  std::snprintf(stem, sizeof stem, "insertion-%03d", ins.index);
-  const std::string dat = std::string(stem) + ".dat", png = std::string(stem) + ".png",
-                    gp = std::string(stem) + ".gp";
+// The ranges of one insertion's steps as plotted (after the unit conversion).
+struct StepExtents {
   Extent force, moment, magnitude;
-  {
-    std::ofstream d(dir / dat);
-    d << "# step fx fy fz mx my mz |F| z_mm motion_row decision(1 learn 2 recall 3 explore 4 "
-         "error) ["
-      << force_unit(o.units) << ", " << moment_unit(o.units) << "]\n";
-    for (const auto& s : ins.steps) {
-      d << s.step;
-      for (int k = 0; k < 3; ++k) {
-        d << ' ' << force_in(o.units, s.after[k]);
-        force.add(force_in(o.units, s.after[k]));
-      }
-      for (int k = 3; k < 6; ++k) {
-        d << ' ' << moment_in(o.units, s.after[k]);
-        moment.add(moment_in(o.units, s.after[k]));
-      }
-      const double f = force_in(o.units, std::hypot(s.after[0], s.after[1], s.after[2]));
-      magnitude.add(f);
-      d << ' ' << f << ' ' << s.pose[2] << ' ' << motion_row(s.motion) << ' '
-        << decision_code(s.decision) << '\n';
+};
+
+// One row per step: step, fx..mz, |F|, tip z, motion row, decision code.
+StepExtents write_insertion_data(const std::filesystem::path& file, const InsertionReport& ins,
+                                 DisplayUnits units) {
+  StepExtents e;
+  std::ofstream d(file);
+  d << "# step fx fy fz mx my mz |F| z_mm motion_row decision(1 learn 2 recall 3 explore 4 "
+       "error) ["
+    << force_unit(units) << ", " << moment_unit(units) << "]\n";
+  for (const auto& s : ins.steps) {
+    d << s.step;
+    for (int k = 0; k < 3; ++k) {
+      d << ' ' << force_in(units, s.after[k]);
+      e.force.add(force_in(units, s.after[k]));
     }
+    for (int k = 3; k < 6; ++k) {
+      d << ' ' << moment_in(units, s.after[k]);
+      e.moment.add(moment_in(units, s.after[k]));
+    }
+    const double f = force_in(units, std::hypot(s.after[0], s.after[1], s.after[2]));
+    e.magnitude.add(f);
+    d << ' ' << f << ' ' << s.pose[2] << ' ' << motion_row(s.motion) << ' '
+      << decision_code(s.decision) << '\n';
   }
+  return e;
+}
+
+// The page's terminal, its title (red, with the cause, for a failed insertion), the grid, and
+// the failure's step marked in every panel.
+void write_insertion_page(std::ostream& g, const InsertionReport& ins, const std::string& png) {
   const bool failed = ins.result != "ok";
-  const double limit = force_in(o.units, o.force_limit_lb);
-  const char* fu = force_unit(o.units);
-  std::ofstream g(dir / gp);
   g << "set terminal pngcairo size 1000,1400 noenhanced\nset output '" << png << "'\n"
     << "set multiplot layout 5,1 title "
     << quoted(insertion_title(ins) +
@@ -144,6 +147,20 @@ std::filesystem::path plot_insertion(const std::filesystem::path& dir, const Ins
     g << "set arrow 1 from " << ins.steps.back().step << ", graph 0 to " << ins.steps.back().step
       << ", graph 1 nohead lc rgb 'red' lw 2 dt 2\n";
   }
+}
+
+std::filesystem::path plot_insertion(const std::filesystem::path& dir, const InsertionReport& ins,
+                                     const PlotOptions& o) {
+  char stem[64];
+  std::snprintf(stem, sizeof stem, "insertion-%03d", ins.index);
+  const std::string dat = std::string(stem) + ".dat", png = std::string(stem) + ".png",
+                    gp = std::string(stem) + ".gp";
+  const StepExtents extents = write_insertion_data(dir / dat, ins, o.units);
+  const Extent &force = extents.force, &moment = extents.moment, &magnitude = extents.magnitude;
+  const double limit = force_in(o.units, o.force_limit_lb);
+  const char* fu = force_unit(o.units);
+  std::ofstream g(dir / gp);
+  write_insertion_page(g, ins, png);
   const double force_floor = force_in(o.units, 1.0), moment_floor = moment_in(o.units, 1.0);
   Extent mag = magnitude;
   if (limit > 0) mag.add(limit);
