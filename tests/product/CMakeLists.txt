@@ -4,6 +4,13 @@ add_test(NAME rac_check_structure_self_test
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_check_structure.py
                  ${PROJECT_SOURCE_DIR}/scripts/check-structure)
 set_tests_properties(rac_check_structure_self_test PROPERTIES LABELS "unit" TIMEOUT 120)
+# The rules over the tree itself, with the allowlist of what another engineer is still fixing
+# (structure-allowlist.txt: empty when #15 closes).
+add_test(NAME rac_rt_cell_structure
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check-structure
+                 --root ${PROJECT_SOURCE_DIR}
+                 --allowlist ${CMAKE_CURRENT_SOURCE_DIR}/structure-allowlist.txt)
+set_tests_properties(rac_rt_cell_structure PROPERTIES LABELS "unit" TIMEOUT 120)
 
 # No product target compiles simulator code (issue #15): a build of the product's libraries and
 # executables is asked of Ninja (`ninja -t commands`: every command that build runs, through
