@@ -22,6 +22,7 @@
 
 #include "io/console/command_registry.hpp"
 #include "nnc/kb_file.hpp"
+#include "rt/cell/campaign/cell_figures.hpp"
 #include "rt/cell/campaign/simulated_cell.hpp"
 #include "rt/cell/desk/desk_server.hpp"
 #include "rt/cell/desk/desk_status.hpp"
@@ -113,7 +114,7 @@ RunFigures run_once(int clients, double seconds, const std::filesystem::path& ou
     f.messages = readers.messages();
   }
   CampaignReport report;
-  cell.fill_figures(report);
+  fill_figures(report, cell.figures());
   f.wakeup_p999_us = report.sampler.wakeup.p999_us;
   f.wakeups = report.sampler.wakeup.count;
   f.turnaround_p999_us = report.alter.turnaround.p999_us;

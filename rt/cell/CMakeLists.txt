@@ -6,7 +6,7 @@ add_library(rac_cell STATIC
   campaign/campaign_plots.cpp
   campaign/campaign_report.cpp
   campaign/campaign_runner.cpp
-  campaign/fault_record.cpp
+  report/fault_record.cpp
   campaign/cellsim_process.cpp
   campaign/run_identity.cpp
   campaign/simulated_cell.cpp
@@ -15,7 +15,16 @@ add_library(rac_cell STATIC
   config/learning_profile_file.cpp
   config/rac_config.cpp
   controller/alter_motion_port.cpp
+  campaign/simulated_scenario.cpp
+  controller/cell_configs.cpp
   controller/cell_controller.cpp
+  controller/cell_figures.cpp
+  controller/cell_operator.cpp
+  controller/cell_session.cpp
+  controller/scenario_port.cpp
+  events/drain_thread.cpp
+  events/event_log.cpp
+  faults/fault_scheduler.cpp
   controller/fault_records.cpp
   controller/sampler_sensor_port.cpp
   controller/sampler_thread.cpp

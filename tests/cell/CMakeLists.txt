@@ -4,7 +4,13 @@ rac_add_gtest(rac_test_cell_units
           test_motion_envelope.cpp test_inject_spec_count.cpp test_strict_config.cpp
           test_kb_paths.cpp
           test_trace_csv.cpp test_insertion_step.cpp
+          faults/test_fault_scheduler.cpp
   LIBS rac_cell LABELS "unit;concurrency")
+# The controller with ports the test hands it (a data area in memory, ptys nobody answers, a
+# fake or the hardware's scenario port): lifecycle, refusals, guards. No processes.
+rac_add_gtest(rac_test_cell_controller
+  SOURCES controller/test_cell_controller.cpp
+  LIBS rac_cell LABELS "unit;concurrency" TIMEOUT 120)
 # The whole pipeline (rac + cellsim as processes) on the lock-step clock.
 rac_add_gtest(rac_test_cell_pipeline
   SOURCES test_campaign_e2e.cpp

@@ -12,6 +12,7 @@
 
 #include "nnc/kb_file.hpp"
 #include "rt/cell/campaign/campaign_report.hpp"
+#include "rt/cell/campaign/cell_figures.hpp"
 #include "rt/cell/campaign/simulated_cell.hpp"
 #include "rt/cell/config/learning_profile_file.hpp"
 #include "rt/cell/config/rac_config.hpp"
@@ -66,7 +67,7 @@ TEST(FaultRecords, AnInjectedFreezeIsAnInjectedSensorFaultAndAFreezeNobodyInject
       // Between insertions, a freeze the controller did not inject.
       ASSERT_TRUE(cell.supervisor("SENSOR FREEZE 200.000").ok);
       report.insertions.push_back(cell.insert(plan, 2));
-      cell.fill_figures(report);
+      fill_figures(report, cell.figures());
     }
     log = cell.event_log();
     cell.stop();

@@ -39,7 +39,7 @@ CellLinks hardware_links(const RacConfig& c, std::optional<jr3::MappedArea>& jr3
   jr3 = jr3::open_pci_sensor(c.sensor.pci_device, 0, "sensor.pci_device");
   return CellLinks{&rt::real_clock(), jr3->area,
                    val::SerialLine::open({c.alter.device, c.alter.baud}),
-                   val::SerialLine::open({c.supervisor.device, c.supervisor.baud}), false};
+                   val::SerialLine::open({c.supervisor.device, c.supervisor.baud}), {}};
 }
 
 // The desk's endpoint from --desk or [desk] listen, checked before anything starts; nullopt

@@ -3,6 +3,7 @@
 #include <exception>
 #include <utility>
 
+#include "rt/cell/campaign/cell_figures.hpp"
 #include "rt/cell/controller/cell_controller.hpp"
 #include "rt/cell/insertion/insertion_procedure.hpp"
 #include "rt/core/rt_capability.hpp"
@@ -22,7 +23,7 @@ std::string operator_hold(const Safety& safety) {
 std::string reposition(CellController& cell) {
   Safety& safety = cell.safety();
   if (safety.motion_allowed()) return "";
-  (void)cell.supervisor("HOME");
+  (void)cell.scenario().home();  // the hardware has no home to go to: it refuses
   const auto r = cell.reset();
   if (r.still_active.empty()) return "";
   return "the cell could not leave its safe state (" + safety.describe_active() + ")";
@@ -86,7 +87,7 @@ CampaignReport run_plan(CellController& cell, const CampaignPlan& plan,
       // The report is complete; a cell that cannot be homed now is the next command's error.
     }
   }
-  cell.fill_figures(report);
+  fill_figures(report, cell.figures());
   const auto caps = rt::probe_capabilities();
   report.rt.preempt_rt = caps.preempt_rt;
   report.rt.isolated_cpus = caps.isolated_cpus;

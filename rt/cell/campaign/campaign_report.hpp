@@ -14,7 +14,8 @@
 #include <vector>
 
 #include "rt/cell/campaign/display_units.hpp"
-#include "rt/cell/campaign/fault_record.hpp"
+#include "rt/cell/report/fault_record.hpp"
+#include "rt/cell/report/loop_figures.hpp"
 #include "rt/cell/campaign/run_identity.hpp"
 #include "rt/cell/insertion/insertion_report.hpp"
 #include "rt/core/latency_histogram.hpp"
@@ -24,27 +25,6 @@ namespace rac::cell {
 /// report.json's "schema_version" (docs/report.schema.json); raised on an incompatible change.
 /// 2: "faults" became structured records (FaultRecord) instead of the event log's lines.
 inline constexpr int kReportSchemaVersion = 2;
-
-struct AlterFigures {
-  std::uint64_t cycles = 0, late = 0, repeated = 0, aborts = 0, near_misses = 0;
-  double host_budget_us = 0;
-  rt::LatencySummary turnaround;
-  // What the link absorbed, since start (report.json "alter.link"): the host's decoder of
-  // VAL's bytes, and frames whose data did not parse.
-  std::uint64_t rx_frames = 0, rx_garbage = 0, rx_bad_check = 0, rx_bad_escape = 0, rx_oversize = 0,
-                rx_truncated = 0, bad_messages = 0;
-};
-
-struct SamplerFigures {
-  double rate_hz = 0;
-  std::uint64_t samples = 0, overruns = 0;
-  rt::LatencySummary wakeup;
-};
-
-struct RtFigures {
-  bool sched_fifo = false, mlockall = false, preempt_rt = false;
-  std::string isolated_cpus;
-};
 
 struct CampaignReport {
   std::string campaign;

@@ -1,5 +1,6 @@
 #include "rt/cell/campaign/simulated_cell.hpp"
 
+#include "rt/cell/campaign/simulated_scenario.hpp"
 #include "rt/core/shared_memory.hpp"
 
 namespace rac::cell {
@@ -45,7 +46,7 @@ CellLinks SimulatedCell::take_links() {
                    jr3_.area,
                    val::SerialLine::open({process_->link("alter"), config_.alter.baud}),
                    val::SerialLine::open({process_->link("supervisor"), config_.supervisor.baud}),
-                   true,
+                   simulated_scenario,
                    process_->pid()};
 }
 

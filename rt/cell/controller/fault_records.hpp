@@ -1,5 +1,5 @@
 #pragma once
-// The controller's faults as records (rt/cell/campaign/fault_record.hpp), built from what saw
+// The controller's faults as records (rt/cell/report/fault_record.hpp), built from what saw
 // them: a safety latch's snapshot, an ALTER link event. Each record's `detail` is the line the
 // log has always shown, made here from the same fields.
 #include <cstdint>
@@ -7,7 +7,7 @@
 #include <string>
 
 #include "rt/cell/alter/alter_types.hpp"
-#include "rt/cell/campaign/fault_record.hpp"
+#include "rt/cell/report/fault_record.hpp"
 #include "rt/cell/safety/safety.hpp"
 
 namespace rac::cell {

@@ -1,4 +1,4 @@
-#include "rt/cell/campaign/fault_record.hpp"
+#include "rt/cell/report/fault_record.hpp"
 
 namespace rac::cell {
 
