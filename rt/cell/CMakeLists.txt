@@ -56,13 +56,17 @@ set_property(SOURCE campaign/campaign_report.cpp APPEND PROPERTY COMPILE_DEFINIT
 # Only the build tree's executables may fall back to the source tree's config (cli/install_paths.hpp).
 set_property(SOURCE config/rac_config.cpp APPEND PROPERTY COMPILE_DEFINITIONS
              RAC_BUILD_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+# The console's text of the controller's state and parameters (`status`, `latency`, get/set;
+# also the desk's status fields): the console layer's, beside the controller, not in it.
+add_library(rac_console_text STATIC app/console_params_text.cpp app/console_status_text.cpp)
+target_link_libraries(rac_console_text PUBLIC rac_cell PRIVATE rac_warnings)
 add_subdirectory(sampler)  # the 8 kHz JR3 sampler loop
 add_subdirectory(alter)    # the 28 ms ALTER scheduler
 add_subdirectory(recording)  # the sampler stream's recorder and replay check
 add_subdirectory(desk)     # rac_desk: the browser view (rac run --desk)
 
 add_executable(rac app/rac_main.cpp app/campaign_command.cpp app/compare_command.cpp app/console_commands.cpp app/console_control.cpp app/console_kb.cpp app/console_queries.cpp app/plot_command.cpp app/record_commands.cpp app/replay_command.cpp app/run_command.cpp app/service_notifier.cpp)
-target_link_libraries(rac PRIVATE rac_cell rac_desk CLI11::CLI11 PkgConfig::LIBSYSTEMD rac_warnings)
+target_link_libraries(rac PRIVATE rac_cell rac_console_text rac_desk CLI11::CLI11 PkgConfig::LIBSYSTEMD rac_warnings)
 
 add_executable(rac-latency tools/rac_latency.cpp)
 target_link_libraries(rac-latency PRIVATE rac_cell rac_jr3sim CLI11::CLI11 rac_warnings)

@@ -10,7 +10,7 @@ rac_add_gtest(rac_test_cell_units
 # fake or the hardware's scenario port): lifecycle, refusals, guards. No processes.
 rac_add_gtest(rac_test_cell_controller
   SOURCES controller/test_cell_controller.cpp
-  LIBS rac_cell LABELS "unit;concurrency" TIMEOUT 120)
+  LIBS rac_cell rac_console_text LABELS "unit;concurrency" TIMEOUT 120)
 # The whole pipeline (rac + cellsim as processes) on the lock-step clock.
 rac_add_gtest(rac_test_cell_pipeline
   SOURCES test_campaign_e2e.cpp
@@ -38,7 +38,7 @@ add_dependencies(rac_test_cell_fault_records cellsim)
 # is named at once (issue #14); the controller and a real cellsim in the test's process.
 rac_add_gtest(rac_test_cell_liveness
   SOURCES test_simulator_liveness.cpp
-  LIBS rac_cell LABELS "integration;fault" TIMEOUT 300)
+  LIBS rac_cell rac_console_text LABELS "integration;fault" TIMEOUT 300)
 add_dependencies(rac_test_cell_liveness cellsim)
 # The simulated clock under strace-held fsyncs (issue #14 item 8): ~60 s, label `slow`; skips
 # with the reason when strace is missing (scripts/setup installs it) or ptrace is refused.

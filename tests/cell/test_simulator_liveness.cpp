@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "rt/cell/app/console_params_text.hpp"
 #include "io/val/val_error.hpp"
 #include "nnc/kb_file.hpp"
 #include "rt/cell/campaign/campaign_loop.hpp"
@@ -95,7 +96,7 @@ Outcome two_insertions(Stall stall, double timeout_s = 0.2) {
     const auto participant = cell.join_lockstep();
     cell.start();
     EXPECT_TRUE(cell.supervisor("CALIBRATE").ok);
-    EXPECT_EQ(cell.set_param("end_depth_mm", 1.0), "");  // short insertions: ~30 moves
+    EXPECT_EQ(set_param(cell, "end_depth_mm", 1.0), "");  // short insertions: ~30 moves
     out.report = run_plan(cell, plan);
   }
   staller.resume();  // in case the host gave up instead of waiting

@@ -5,7 +5,7 @@ rac_add_gtest(rac_test_recording_units
   LIBS rac_cell rac_jr3sim LABELS "unit;concurrency")
 rac_add_gtest(rac_test_recording_replay
   SOURCES test_record_replay.cpp
-  LIBS rac_cell LABELS integration TIMEOUT 600)
+  LIBS rac_cell rac_console_text LABELS integration TIMEOUT 600)
 add_dependencies(rac_test_recording_replay cellsim jr3sim)
 # `rac run --record`, the console's `record` group and `rac replay`, as an operator uses them.
 rac_add_gtest(rac_test_recording_e2e

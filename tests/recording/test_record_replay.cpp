@@ -10,6 +10,7 @@
 
 #include "io/jr3/csv_replay.hpp"
 #include "nnc/kb_file.hpp"
+#include "rt/cell/app/console_params_text.hpp"
 #include "rt/cell/campaign/simulated_cell.hpp"
 #include "rt/cell/config/learning_profile_file.hpp"
 #include "rt/cell/config/rac_config.hpp"
@@ -42,7 +43,7 @@ Recorded record_one_insertion(const rac::test::TempDir& dir) {
     const auto participant = cell.join_lockstep();
     cell.start();
     EXPECT_TRUE(cell.supervisor("CALIBRATE").ok);
-    EXPECT_EQ(cell.set_param("end_depth_mm", 1.0), "");  // a short insertion: ~30 moves
+    EXPECT_EQ(set_param(cell, "end_depth_mm", 1.0), "");  // a short insertion: ~30 moves
     r.report =
         cell.insert({"circular-chamfered", {0.4, -0.3, 0.0}, rac::nnc::LearningState::kOn, ""}, 1);
   }

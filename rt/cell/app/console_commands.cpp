@@ -7,7 +7,9 @@
 
 #include "nnc/motion.hpp"
 #include "rt/cell/app/console_control.hpp"
+#include "rt/cell/app/console_params_text.hpp"
 #include "rt/cell/app/console_queries.hpp"
+#include "rt/cell/app/console_status_text.hpp"
 #include "rt/cell/app/record_commands.hpp"
 #include "rt/cell/campaign/campaign_loop.hpp"
 #include "rt/cell/campaign/campaign_plan.hpp"
@@ -233,7 +235,7 @@ void add_status(console::CommandRegistry& reg, CellController& cell, console::Jo
                 ConsoleSession& s) {
   reg.add_simple("status", "controller state: clock, safety, knowledge base, link, RT",
                  [&](const CommandCall&) {
-                   return ok(cell.status_line() + " job=" +
+                   return ok(status_line(cell) + " job=" +
                              (jobs.running() ? jobs.running_topic() : std::string("none")));
                  });
   reg.add_simple("result", "the last finished job's outcome (insert, campaign, kb, ...)",
@@ -242,7 +244,7 @@ void add_status(console::CommandRegistry& reg, CellController& cell, console::Jo
                    return ok(s.last_job);
                  });
   reg.add_simple("latency", "histogram summaries of the three loops and the ALTER deadline monitor",
-                 [&](const CommandCall&) { return ok(cell.latency_line()); });
+                 [&](const CommandCall&) { return ok(latency_line(cell)); });
   reg.add_simple("faults", "the event log (safety trips, link events)", [&](const CommandCall&) {
     const auto events = cell.event_log();
     std::string out = std::to_string(events.size()) + " events";
@@ -491,7 +493,7 @@ void add_params(console::CommandRegistry& reg, CellController& cell, ConsoleSess
                              s.offset[2]);
                return ok(buf);
              }
-             return ok(p + " " + cell.get_param(p));
+             return ok(p + " " + get_param(cell, p));
            }});
   reg.add({"set",
            {console::choice("param", {"max_steps", "end_depth_mm"}),
@@ -500,7 +502,7 @@ void add_params(console::CommandRegistry& reg, CellController& cell, ConsoleSess
            2,
            "change a parameter that is safe to change at run time (applies to the next insertion)",
            [&](const CommandCall& c) {
-             const auto err = cell.set_param(c.args[0], *console::parse_number(c.args[1]));
+             const auto err = set_param(cell, c.args[0], *console::parse_number(c.args[1]));
              if (!err.empty()) return Reply::error(ErrorCode::kBadArguments, err);
              return ok(c.args[0] + " " + c.args[1]);
            }});

@@ -14,6 +14,7 @@
 #include "nnc/kb_file.hpp"
 #include "rt/cell/app/console_commands.hpp"
 #include "rt/cell/app/console_control.hpp"
+#include "rt/cell/app/console_status_text.hpp"
 #include "rt/cell/app/record_commands.hpp"
 #include "rt/cell/app/service_notifier.hpp"
 #include "rt/cell/campaign/simulated_cell.hpp"
@@ -217,7 +218,7 @@ int RunCommand::run() {
       std::cout << "rac: desk on http://" << desk_at->address << ":" << desk_server->port() << "/"
                 << std::endl;
     }
-    std::cout << "rac: console on " << server->socket_path().string() << "; " << cell.status_line()
+    std::cout << "rac: console on " << server->socket_path().string() << "; " << status_line(cell)
               << std::endl;
     systemd.ready("console on " + server->socket_path().string() +
                   (running.last_stop_was_unclean() ? "; restarted: safe state until reset" : ""));

@@ -71,6 +71,7 @@ CellController::Impl::Impl(const RacConfig& c, CellProfile p, const nnc::Knowled
   motion_port = std::make_unique<AlterMotionPort>(
       commands, completions, link_status, safety, clock, 10 * rt::from_millis(c.alter.period_ms),
       c.envelope, c.alter.max_linear_mm, c.alter.max_angular_deg);
+  refresh_status();  // status() is whole from the start (start() refreshes the RT set-up)
 }
 
 CellController::CellController(const RacConfig& config, CellProfile profile,

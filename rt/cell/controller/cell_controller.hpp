@@ -76,6 +76,29 @@ struct CellLinks {
   pid_t simulator_pid = -1;  // the simulated cell's process (its threads are shown in status)
 };
 
+/// What the console's `status` shows (rt/cell/app/console_status_text.hpp makes the line).
+struct CellStatus {
+  // A snapshot the control thread refreshes after every step and insertion (so reading it
+  // never touches the running NNC).
+  rt::ClockKind clock = rt::ClockKind::kReal;
+  std::string profile;
+  std::size_t kb_pairs = 0, learnt_pairs = 0;
+  std::uint32_t insertion = 0, steps = 0, new_patterns = 0;
+  bool sched_fifo = false, mlockall = false, rt_fallback = false;
+  // Live.
+  nnc::LearningState learning = nnc::LearningState::kOn;
+  std::string safety;  // Safety::describe_active()
+  std::uint64_t alter_cycles = 0, repeated = 0, aborts = 0;
+};
+
+/// The loops' latency summaries (the console's `latency`); the sampler's only once it ran.
+struct CellLatency {
+  std::optional<rt::LatencySummary> sampler_wakeup, sampler_work;
+  rt::LatencySummary alter_turnaround, alter_full_cycle;
+  std::uint64_t deadline_met = 0, near_misses = 0, late = 0;
+  rt::LatencySummary predict, retrain;
+};
+
 /// The RT set-up every thread got (for status and reports).
 struct RtStatus {
   bool mlockall = false;
@@ -114,10 +137,11 @@ class CellController {
   Safety::ResetResult reset(bool acknowledge_estop = false);
   /// Tares the sensor now (control thread). @return false on a sensor fault.
   bool bias_now();
-  /// Run-time parameters (max_steps, end_depth_mm): read and change from any thread; a change
-  /// applies from the next insertion. set_param returns "" or the reason it refused.
-  [[nodiscard]] std::string get_param(const std::string& name) const;
-  [[nodiscard]] std::string set_param(const std::string& name, double value);
+  /// The insertion's run-time parameters (the console's get/set: rt/cell/app/
+  /// console_params_text.hpp): read and change from any thread; a change applies from the next
+  /// insertion. `change` runs under the parameters' lock.
+  [[nodiscard]] InsertionConfig insertion_params() const;
+  void update_insertion_params(const std::function<void(InsertionConfig&)>& change);
   /// The learning state the next console insertion runs in (`learn`, `get learning` and the
   /// status line's learning= all read this one field). Any thread.
   [[nodiscard]] nnc::LearningState learning() const noexcept;
@@ -143,15 +167,12 @@ class CellController {
   /// The report's loop, link and RT figures and its fault records
   /// (rt/cell/campaign/cell_figures.hpp copies them into a campaign's report).
   [[nodiscard]] CellFigures figures() const;
-  /// One line for `status`: key=value pairs. Any thread: the control thread refreshes a
-  /// snapshot after every step, so this never touches the running NNC.
-  [[nodiscard]] std::string status_line() const;
-  /// The latency summaries of the loops: sampler wake-up, ALTER turnaround and full cycle,
-  /// NNC predict and retrain. Any thread.
-  [[nodiscard]] std::string latency_line() const;
-  /// What each thread got (CPU, policy, priority; rt/core/thread_placement.hpp), rac's own and
-  /// the simulator's: "rac=name:cpu0/0:fifo80,... sim=cellsim-jr3:cpu0/0:fifo79,...". Any thread.
-  [[nodiscard]] std::string threads_line() const;
+  /// The state `status` shows (its text: rt/cell/app/console_status_text.hpp). Any thread.
+  [[nodiscard]] CellStatus status() const;
+  /// The loops' latency summaries (`latency`). Any thread.
+  [[nodiscard]] CellLatency latency() const;
+  /// The simulated cell's process (its threads are shown in status), -1 on the hardware.
+  [[nodiscard]] pid_t simulator_pid() const noexcept;
   /// The newest sample the drain thread has taken from the telemetry ring (any thread; a copy
   /// under a lock, refreshed every drain pass of ~2 ms): the console's `wrench`.
   [[nodiscard]] WrenchSample latest_wrench() const;

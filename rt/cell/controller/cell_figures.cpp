@@ -1,12 +1,9 @@
-// What is read out of the controller: the report's figures, the status, latency and threads
-// lines, the recorder's set-up; and the drain's pass that turns new safety trips and link
+// What is read out of the controller: the report's figures, the status and latency
+// figures, the recorder's set-up; and the drain's pass that turns new safety trips and link
 // events into the event log's records.
-#include <cstdio>
-
 #include "rt/cell/controller/cell_impl.hpp"
 #include "rt/cell/controller/fault_records.hpp"
 #include "rt/core/realtime_thread.hpp"
-#include "rt/core/thread_placement.hpp"
 
 namespace rac::cell {
 
@@ -101,52 +98,53 @@ CellFigures CellController::figures() const {
 }
 
 void CellController::Impl::refresh_status() {
-  char buf[400];
   const auto& s = nnc->stats();
-  std::snprintf(buf, sizeof buf,
-                "clock=%s profile=%s kb=%zu learnt=%zu insertion=%u step=%u "
-                "new_patterns=%u sched_fifo=%s mlockall=%s rt_fallback=%s",
-                std::string(rt::to_string(clock.kind())).c_str(), profile.name.c_str(),
-                nnc->knowledge_base().size(), nnc->knowledge_base().learnt_size(), s.insertion,
-                s.steps, s.new_patterns, rt.sched_fifo() ? "yes" : "no", rt.mlockall ? "yes" : "no",
-                rt::rt_fallback_active() ? "yes" : "no");
   std::lock_guard lock(status_mutex);
-  status = buf;
+  status.clock = clock.kind();
+  status.profile = profile.name;
+  status.kb_pairs = nnc->knowledge_base().size();
+  status.learnt_pairs = nnc->knowledge_base().learnt_size();
+  status.insertion = s.insertion;
+  status.steps = s.steps;
+  status.new_patterns = s.new_patterns;
+  status.sched_fifo = rt.sched_fifo();
+  status.mlockall = rt.mlockall;
+  status.rt_fallback = rt::rt_fallback_active();
 }
 
-std::string CellController::status_line() const {
+CellStatus CellController::status() const {
   const Impl& m = *impl_;
-  std::lock_guard lock(m.status_mutex);
-  return m.status + " learning=" + std::string(nnc::to_string(learning())) +
-         " safety=" + m.safety.describe_active() +
-         " alter_cycles=" + std::to_string(m.alter->cycles_answered()) +
-         " repeated=" + std::to_string(m.alter->repeated()) +
-         " aborts=" + std::to_string(m.alter->aborted()) + " " + threads_line();
+  CellStatus s;
+  {
+    std::lock_guard lock(m.status_mutex);
+    s = m.status;
+  }
+  s.learning = learning();
+  s.safety = m.safety.describe_active();
+  s.alter_cycles = m.alter->cycles_answered();
+  s.repeated = m.alter->repeated();
+  s.aborts = m.alter->aborted();
+  return s;
 }
 
-std::string CellController::threads_line() const {
-  std::string out = "threads=" + rt::placement_tokens();
-  if (impl_->links.simulator_pid > 0)
-    out += " simulator_threads=" + rt::placement_tokens(impl_->links.simulator_pid);
-  return out;
-}
+pid_t CellController::simulator_pid() const noexcept { return impl_->links.simulator_pid; }
 
-std::string CellController::latency_line() const {
+CellLatency CellController::latency() const {
   const Impl& m = *impl_;
-  std::string out;
+  CellLatency l;
   if (const auto* loop = m.sampler_thread->loop()) {
-    out += "sampler_wakeup: " + loop->wakeup_latency().summary().to_text() + "; ";
-    out += "sampler_work: " + loop->work_time().summary().to_text() + "; ";
+    l.sampler_wakeup = loop->wakeup_latency().summary();
+    l.sampler_work = loop->work_time().summary();
   }
   const auto& monitor = m.alter->monitor();
-  out += "alter_turnaround: " + monitor.used().summary().to_text() + "; ";
-  out += "alter_full_cycle: " + m.alter->full_cycle().summary().to_text() + "; ";
-  out += "alter_deadline: met=" + std::to_string(monitor.met()) +
-         " near_misses=" + std::to_string(monitor.near_misses()) +
-         " late=" + std::to_string(monitor.missed()) + "; ";
-  out += "nnc_predict: " + m.predict_time.summary().to_text() + "; ";
-  out += "nnc_retrain: " + m.retrain_time.summary().to_text();
-  return out;
+  l.alter_turnaround = monitor.used().summary();
+  l.alter_full_cycle = m.alter->full_cycle().summary();
+  l.deadline_met = monitor.met();
+  l.near_misses = monitor.near_misses();
+  l.late = monitor.missed();
+  l.predict = m.predict_time.summary();
+  l.retrain = m.retrain_time.summary();
+  return l;
 }
 
 }  // namespace rac::cell

@@ -102,7 +102,7 @@ struct CellController::Impl {
   InsertionConfig pending_insertion;  // set_param writes, insert() copies at its start
   std::atomic<nnc::LearningState> learning{nnc::LearningState::kOn};
   mutable std::mutex status_mutex;
-  std::string status;              // snapshot for status_line()
+  CellStatus status;               // the snapshot part of status()
   mutable std::mutex trips_mutex;  // the drain and the control thread log safety trips
   std::array<std::optional<rt::Nanos>, kSafetyCauseCount> trips_logged{};
   Recorder recorder{[this] { return recording_setup(); },  // fed by the drain thread

@@ -1,5 +1,5 @@
 // The operator's actions on the controller: reset, bias, inject, the knowledge base, teach,
-// the run-time parameters.
+// the insertion's run-time parameters.
 #include <stdexcept>
 
 #include "nnc/kb_file.hpp"
@@ -98,29 +98,14 @@ void CellController::teach(nnc::Motion motion) {
   m.events.log("taught " + std::string(nnc::to_string(motion)));
 }
 
-std::string CellController::get_param(const std::string& name) const {
+InsertionConfig CellController::insertion_params() const {
   std::lock_guard lock(impl_->params_mutex);
-  const InsertionConfig& p = impl_->pending_insertion;
-  if (name == "max_steps") return std::to_string(p.max_steps);
-  if (name == "end_depth_mm") return std::to_string(p.end_depth_mm);
-  return "unknown";
+  return impl_->pending_insertion;
 }
 
-std::string CellController::set_param(const std::string& name, double value) {
+void CellController::update_insertion_params(const std::function<void(InsertionConfig&)>& change) {
   std::lock_guard lock(impl_->params_mutex);
-  InsertionConfig& p = impl_->pending_insertion;
-  if (name == "max_steps") {
-    if (value < 1 || value > 100000 || value != static_cast<int>(value))
-      return "max_steps must be a whole number 1..100000";
-    p.max_steps = static_cast<int>(value);
-    return "";
-  }
-  if (name == "end_depth_mm") {
-    if (value < 0.5 || value > 20) return "end_depth_mm must be 0.5..20";
-    p.end_depth_mm = value;
-    return "";
-  }
-  return "unknown parameter " + name;
+  change(impl_->pending_insertion);
 }
 
 }  // namespace rac::cell

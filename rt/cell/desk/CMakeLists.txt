@@ -9,7 +9,7 @@ add_library(rac_desk STATIC
   desk_status.cpp
 )
 target_include_directories(rac_desk PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(rac_desk PUBLIC rac_cell rac_io_console Boost::boost
+target_link_libraries(rac_desk PUBLIC rac_cell rac_console_text rac_io_console Boost::boost
                                PRIVATE nlohmann_json::nlohmann_json spdlog::spdlog rac_warnings)
 target_compile_definitions(rac_desk PRIVATE RAC_SOURCE_DESK_WWW="${CMAKE_CURRENT_SOURCE_DIR}/www")
 install(DIRECTORY www DESTINATION share/rac/desk)

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "rt/cell/app/console_status_text.hpp"
 #include "rt/cell/safety/safety_table.hpp"
 
 namespace rac::cell::desk {
@@ -63,7 +64,7 @@ std::string status_message(CellController& cell) {
       {"type", "status"},
       {"safety", {{"motion_allowed", cell.safety().motion_allowed()}, {"causes", causes}}},
       {"link", link},
-      {"cell", status_fields(cell.status_line())}};
+      {"cell", status_fields(status_line(cell))}};
   return message.dump(-1, ' ', false, json::error_handler_t::replace);
 }
 

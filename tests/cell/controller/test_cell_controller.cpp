@@ -11,6 +11,8 @@
 
 #include "io/jr3/memory_map.hpp"
 #include "nnc/kb_file.hpp"
+#include "rt/cell/app/console_params_text.hpp"
+#include "rt/cell/app/console_status_text.hpp"
 #include "rt/cell/controller/cell_controller.hpp"
 #include "rt/core/clock.hpp"
 #include "tests/support/temp_dir.hpp"
@@ -138,10 +140,25 @@ TEST(CellController, AnInsertionInTheSafeStateIsRefusedBeforeTheSceneIsSet) {
 
 TEST(CellController, RunTimeParametersAreCheckedAndKept) {
   TestCell t;
-  EXPECT_EQ(t.cell->set_param("max_steps", 0.5), "max_steps must be a whole number 1..100000");
-  EXPECT_EQ(t.cell->set_param("end_depth_mm", 2.5), "");
-  EXPECT_EQ(t.cell->get_param("end_depth_mm"), std::to_string(2.5));
-  EXPECT_EQ(t.cell->set_param("speed", 1), "unknown parameter speed");
+  EXPECT_EQ(set_param(*t.cell, "max_steps", 0.5), "max_steps must be a whole number 1..100000");
+  EXPECT_EQ(set_param(*t.cell, "end_depth_mm", 2.5), "");
+  EXPECT_EQ(get_param(*t.cell, "end_depth_mm"), std::to_string(2.5));
+  EXPECT_EQ(t.cell->insertion_params().end_depth_mm, 2.5);
+  EXPECT_EQ(set_param(*t.cell, "speed", 1), "unknown parameter speed");
+  EXPECT_EQ(get_param(*t.cell, "speed"), "unknown");
+}
+
+TEST(CellController, TheStatusLineIsMadeFromTheControllersFigures) {
+  TestCell t;
+  const std::string line = status_line(*t.cell);
+  EXPECT_EQ(line.rfind("clock=real profile=" + t.cell->profile().name + " kb=", 0), 0u) << line;
+  EXPECT_NE(line.find(" learning=ON safety="), std::string::npos) << line;
+  EXPECT_NE(line.find(" alter_cycles=0 repeated=0 aborts=0 threads="), std::string::npos) << line;
+  EXPECT_EQ(line.find("simulator_threads="), std::string::npos) << line;  // no simulator
+  t.cell->set_learning(nnc::LearningState::kOff);
+  EXPECT_NE(status_line(*t.cell).find(" learning=OFF "), std::string::npos);
+  EXPECT_NE(latency_line(*t.cell).find("alter_deadline: met=0 near_misses=0 late=0; "),
+            std::string::npos);
 }
 
 }  // namespace
