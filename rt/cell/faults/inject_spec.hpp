@@ -34,10 +34,12 @@
 // controller that has not run an insertion yet: the first bias has nothing to compare with).
 // Durations are in the cell's time: on the lock-step simulated clock, simulated time.
 //
-// Where each acts (rt/cell/controller/cell_controller.cpp): alter-stall and nnc-stall on the
-// host, on any links; the VAL kinds through the simulated VAL's FAULT command
-// (io/val/sim/fault_plan.hpp) and the sensor kinds through cellsim's SENSOR command
-// (io/sim/dsp_fault_injector.hpp), so they need the simulated cell. VAL's faults last for
+// When each fires is the fault scheduler's (fault_scheduler.hpp); where each acts:
+// alter-stall and nnc-stall on the host, on any links (rt/cell/controller/cell_session.cpp);
+// the VAL kinds through the simulated VAL's FAULT command (io/val/sim/fault_plan.hpp) and the
+// sensor kinds through cellsim's SENSOR command (io/sim/dsp_fault_injector.hpp), both sent
+// by the simulated cell's scenario port (rt/cell/campaign/simulated_scenario.cpp), so they
+// need the simulated cell. VAL's faults last for
 // the session they were planned in. alter-stall acts in real time: on the lock-step
 // simulated clock the simulator does not charge the host's turnaround, so use it with
 // --clock real.
