@@ -56,9 +56,10 @@ set_property(SOURCE campaign/campaign_report.cpp APPEND PROPERTY COMPILE_DEFINIT
 # Only the build tree's executables may fall back to the source tree's config (cli/install_paths.hpp).
 set_property(SOURCE config/rac_config.cpp APPEND PROPERTY COMPILE_DEFINITIONS
              RAC_BUILD_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
-# The console's text of the controller's state and parameters (`status`, `latency`, get/set;
-# also the desk's status fields): the console layer's, beside the controller, not in it.
-add_library(rac_console_text STATIC app/console_params_text.cpp app/console_status_text.cpp)
+# The console's text of the controller's state and parameters (`status`, `latency`, get/set):
+# out of the controller, and below both its users, the console commands (app/) and the desk's
+# status fields (desk/), so that neither folder includes the other's (app already includes desk).
+add_library(rac_console_text STATIC console/console_params_text.cpp console/console_status_text.cpp)
 target_link_libraries(rac_console_text PUBLIC rac_cell PRIVATE rac_warnings)
 add_subdirectory(sampler)  # the 8 kHz JR3 sampler loop
 add_subdirectory(alter)    # the 28 ms ALTER scheduler

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "rt/cell/app/console_params_text.hpp"
+#include "rt/cell/console/console_params_text.hpp"
 #include "io/val/val_error.hpp"
 #include "nnc/kb_file.hpp"
 #include "rt/cell/campaign/campaign_loop.hpp"

@@ -10,7 +10,7 @@
 
 #include "io/jr3/csv_replay.hpp"
 #include "nnc/kb_file.hpp"
-#include "rt/cell/app/console_params_text.hpp"
+#include "rt/cell/console/console_params_text.hpp"
 #include "rt/cell/campaign/simulated_cell.hpp"
 #include "rt/cell/config/learning_profile_file.hpp"
 #include "rt/cell/config/rac_config.hpp"

@@ -7,9 +7,9 @@
 
 #include "nnc/motion.hpp"
 #include "rt/cell/app/console_control.hpp"
-#include "rt/cell/app/console_params_text.hpp"
+#include "rt/cell/console/console_params_text.hpp"
 #include "rt/cell/app/console_queries.hpp"
-#include "rt/cell/app/console_status_text.hpp"
+#include "rt/cell/console/console_status_text.hpp"
 #include "rt/cell/app/record_commands.hpp"
 #include "rt/cell/campaign/campaign_loop.hpp"
 #include "rt/cell/campaign/campaign_plan.hpp"

@@ -14,7 +14,7 @@
 #include "nnc/kb_file.hpp"
 #include "rt/cell/app/console_commands.hpp"
 #include "rt/cell/app/console_control.hpp"
-#include "rt/cell/app/console_status_text.hpp"
+#include "rt/cell/console/console_status_text.hpp"
 #include "rt/cell/app/record_commands.hpp"
 #include "rt/cell/app/service_notifier.hpp"
 #include "rt/cell/campaign/simulated_cell.hpp"

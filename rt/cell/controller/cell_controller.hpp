@@ -76,7 +76,7 @@ struct CellLinks {
   pid_t simulator_pid = -1;  // the simulated cell's process (its threads are shown in status)
 };
 
-/// What the console's `status` shows (rt/cell/app/console_status_text.hpp makes the line).
+/// What the console's `status` shows (rt/cell/console/console_status_text.hpp makes the line).
 struct CellStatus {
   // A snapshot the control thread refreshes after every step and insertion (so reading it
   // never touches the running NNC).
@@ -167,7 +167,7 @@ class CellController {
   /// The report's loop, link and RT figures and its fault records
   /// (rt/cell/campaign/cell_figures.hpp copies them into a campaign's report).
   [[nodiscard]] CellFigures figures() const;
-  /// The state `status` shows (its text: rt/cell/app/console_status_text.hpp). Any thread.
+  /// The state `status` shows (its text: rt/cell/console/console_status_text.hpp). Any thread.
   [[nodiscard]] CellStatus status() const;
   /// The loops' latency summaries (`latency`). Any thread.
   [[nodiscard]] CellLatency latency() const;

@@ -4,7 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "rt/cell/app/console_status_text.hpp"
+#include "rt/cell/console/console_status_text.hpp"
 #include "rt/cell/safety/safety_table.hpp"
 
 namespace rac::cell::desk {

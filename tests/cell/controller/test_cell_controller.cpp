@@ -11,8 +11,8 @@
 
 #include "io/jr3/memory_map.hpp"
 #include "nnc/kb_file.hpp"
-#include "rt/cell/app/console_params_text.hpp"
-#include "rt/cell/app/console_status_text.hpp"
+#include "rt/cell/console/console_params_text.hpp"
+#include "rt/cell/console/console_status_text.hpp"
 #include "rt/cell/controller/cell_controller.hpp"
 #include "rt/core/clock.hpp"
 #include "tests/support/temp_dir.hpp"

@@ -1,4 +1,6 @@
 #pragma once
+// (rt/cell/console/: the console layer's text, below rt/cell/app/ and rt/cell/desk/, which
+// both show it.)
 // The console's `get`/`set` of the run-time parameters (max_steps, end_depth_mm): their names,
 // ranges and text. A change applies from the next insertion (CellController::
 // update_insertion_params). Any thread.

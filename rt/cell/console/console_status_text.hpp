@@ -1,4 +1,6 @@
 #pragma once
+// (rt/cell/console/: the console layer's text, below rt/cell/app/ and rt/cell/desk/, which
+// both show it.)
 // The console's text of the controller's state: the `status` line (also the daemon's start-up
 // line and the desk's "cell" fields), the `latency` line and the threads tokens — key=value
 // pairs made from the figures the controller gives (CellController::status(), latency()).

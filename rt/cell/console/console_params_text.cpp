@@ -1,4 +1,4 @@
-#include "rt/cell/app/console_params_text.hpp"
+#include "rt/cell/console/console_params_text.hpp"
 
 namespace rac::cell {
 

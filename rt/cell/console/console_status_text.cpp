@@ -1,4 +1,4 @@
-#include "rt/cell/app/console_status_text.hpp"
+#include "rt/cell/console/console_status_text.hpp"
 
 #include <cstdio>
 
