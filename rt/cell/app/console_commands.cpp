@@ -11,6 +11,8 @@
 #include "rt/cell/app/console_queries.hpp"
 #include "rt/cell/app/record_commands.hpp"
 #include "rt/cell/config/kb_paths.hpp"
+#include "rt/cell/console/console_params_text.hpp"
+#include "rt/cell/console/console_status_text.hpp"
 #include "rt/cell/faults/inject_spec.hpp"
 #include "rt/core/rt_capability.hpp"
 
@@ -56,7 +58,7 @@ void add_status(console::CommandRegistry& reg, CellController& cell, console::Jo
                 ConsoleSession& s) {
   reg.add_simple("status", "controller state: clock, safety, knowledge base, link, RT",
                  [&](const CommandCall&) {
-                   return ok(cell.status_line() + " job=" +
+                   return ok(status_line(cell) + " job=" +
                              (jobs.running() ? jobs.running_topic() : std::string("none")));
                  });
   reg.add_simple("result", "the last finished job's outcome (insert, campaign, kb, ...)",
@@ -65,7 +67,7 @@ void add_status(console::CommandRegistry& reg, CellController& cell, console::Jo
                    return ok(s.last_job);
                  });
   reg.add_simple("latency", "histogram summaries of the three loops and the ALTER deadline monitor",
-                 [&](const CommandCall&) { return ok(cell.latency_line()); });
+                 [&](const CommandCall&) { return ok(latency_line(cell)); });
   reg.add_simple("faults", "the event log (safety trips, link events)", [&](const CommandCall&) {
     const auto events = cell.event_log();
     std::string out = std::to_string(events.size()) + " events";
@@ -240,7 +242,7 @@ void add_params(console::CommandRegistry& reg, CellController& cell, ConsoleSess
                              s.offset[2]);
                return ok(buf);
              }
-             return ok(p + " " + cell.get_param(p));
+             return ok(p + " " + get_param(cell, p));
            }});
   reg.add({"set",
            {console::choice("param", {"max_steps", "end_depth_mm"}),
@@ -249,7 +251,7 @@ void add_params(console::CommandRegistry& reg, CellController& cell, ConsoleSess
            2,
            "change a parameter that is safe to change at run time (applies to the next insertion)",
            [&](const CommandCall& c) {
-             const auto err = cell.set_param(c.args[0], *console::parse_number(c.args[1]));
+             const auto err = set_param(cell, c.args[0], *console::parse_number(c.args[1]));
              if (!err.empty()) return Reply::error(ErrorCode::kBadArguments, err);
              return ok(c.args[0] + " " + c.args[1]);
            }});

@@ -19,6 +19,7 @@
 #include "rt/cell/campaign/simulated_cell.hpp"
 #include "rt/cell/config/learning_profile_file.hpp"
 #include "rt/cell/config/rac_config.hpp"
+#include "rt/cell/console/console_status_text.hpp"
 #include "rt/cell/desk/desk_server.hpp"
 #include "rt/cell/desk/desk_status.hpp"
 
@@ -37,9 +38,11 @@ sigset_t block_stop_signals() {
 
 CellLinks hardware_links(const RacConfig& c, std::optional<jr3::MappedArea>& jr3) {
   jr3 = jr3::open_pci_sensor(c.sensor.pci_device, 0, "sensor.pci_device");
-  return CellLinks{&rt::real_clock(), jr3->area,
+  return CellLinks{&rt::real_clock(),
+                   jr3->area,
                    val::SerialLine::open({c.alter.device, c.alter.baud}),
-                   val::SerialLine::open({c.supervisor.device, c.supervisor.baud}), false};
+                   val::SerialLine::open({c.supervisor.device, c.supervisor.baud}),
+                   {}};
 }
 
 // The desk's endpoint from --desk or [desk] listen, checked before anything starts; nullopt
@@ -204,7 +207,7 @@ void serve_until_signal(const Served& d, const sigset_t& stop_signals, ServiceNo
     desk_server = start_desk(desk_config(*d.desk_at, d.desk_token, d.config.sensor), *d.desk_feed,
                              desk_registry, d.cell);
   }
-  std::cout << "rac: console on " << server->socket_path().string() << "; " << d.cell.status_line()
+  std::cout << "rac: console on " << server->socket_path().string() << "; " << status_line(d.cell)
             << std::endl;
   systemd.ready("console on " + server->socket_path().string() +
                 (d.restarted ? "; restarted: safe state until reset" : ""));
