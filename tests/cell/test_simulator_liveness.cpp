@@ -6,12 +6,13 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <atomic>
+#include <filesystem>
 #include <string>
 #include <vector>
 
-#include "rt/cell/console/console_params_text.hpp"
 #include "io/val/val_error.hpp"
 #include "nnc/kb_file.hpp"
 #include "rt/cell/campaign/campaign_loop.hpp"
@@ -19,6 +20,7 @@
 #include "rt/cell/campaign/simulated_cell.hpp"
 #include "rt/cell/config/learning_profile_file.hpp"
 #include "rt/cell/config/rac_config.hpp"
+#include "rt/cell/console/console_params_text.hpp"
 #include "rt/cell/controller/cell_controller.hpp"
 #include "tests/support/temp_dir.hpp"
 
@@ -157,6 +159,13 @@ TEST(SimulatorLiveness, ADeadSimulatorIsReportedAtOnceAsItsOwnErrorNamingItsProc
   EXPECT_NE(error.find("cellsim, pid " + std::to_string(pid) + ")"), std::string::npos) << error;
   EXPECT_NE(error.find("killed by signal 9"), std::string::npos) << error;
   EXPECT_NE(error.find("'STATUS'"), std::string::npos) << error;
+  // Killed, it could not unlink its areas; the host did (a name left behind is handed to a later
+  // cellsim when the pid comes round: "shm_open(...): File exists").
+  const std::string mine = "-" + std::to_string(::getpid()) + "-";
+  for (const auto& e : std::filesystem::directory_iterator("/dev/shm")) {
+    const std::string name = e.path().filename().string();
+    EXPECT_FALSE(name.rfind("rac-", 0) == 0 && name.find(mine) != std::string::npos) << name;
+  }
 }
 
 // The simulator killed in the middle of an insertion, while the host's threads sleep on its

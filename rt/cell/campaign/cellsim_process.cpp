@@ -1,6 +1,7 @@
 #include "rt/cell/campaign/cellsim_process.hpp"
 
 #include <fcntl.h>
+#include <sys/mman.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -93,6 +94,11 @@ void CellsimProcess::stop() noexcept {
   child_.stdin_pipe().reset();
   (void)child_.stop(std::chrono::seconds(3));
   if (output_.joinable()) output_.join();  // cellsim is gone: its pipe is at EOF
+  // A cellsim that was killed could not unlink its shared-memory areas; their names carry our
+  // pid, so nobody else uses them: remove them (a clean exit already did: ENOENT).
+  for (const char* key : {"clock", "jr3"}) {
+    if (const auto it = links_.find(key); it != links_.end()) ::shm_unlink(it->second.c_str());
+  }
   child_.stdout_pipe().reset();
 }
 
