@@ -8,6 +8,8 @@
 
 #include <cstdio>
 #include <fstream>
+#include <map>
+#include <sstream>
 #include <string>
 
 #include "tests/cell/fault_campaign_run.hpp"
@@ -101,11 +103,18 @@ TEST(SimClockStalls, FsyncsHeldSixSecondsInTheKnowledgeBaseSavesChangeNothingInT
   ASSERT_EQ(held.exit_code, 0) << held.output;
   const std::string fsyncs = read_file(trace);
   EXPECT_NE(fsyncs.find(".ekb.kb.tmp"), std::string::npos) << "no EKB save held:\n" << fsyncs;
-  std::size_t delayed = 0;
-  for (auto at = fsyncs.find("(DELAYED)"); at != std::string::npos;
-       at = fsyncs.find("(DELAYED)", at + 1))
-    ++delayed;
-  EXPECT_EQ(delayed, 2u) << fsyncs;
+  // strace counts `when=` per thread: the saving thread (the NNC worker) has its first two
+  // fsyncs held, the file's and its directory's; the main thread's report writes at the end
+  // may be held too, which the report below must not show either.
+  std::string saver;
+  std::map<std::string, int> delayed;  // thread id -> held fsyncs
+  std::istringstream lines(fsyncs);
+  for (std::string line; std::getline(lines, line);) {
+    const std::string tid = line.substr(0, line.find(' '));
+    if (line.find(".ekb.kb.tmp") != std::string::npos && saver.empty()) saver = tid;
+    if (line.find("(DELAYED)") != std::string::npos) ++delayed[tid];
+  }
+  EXPECT_EQ(delayed[saver], 2) << fsyncs;
 
   const json a = outcome(plain.report);
   const json b = outcome(held.report);
