@@ -9,8 +9,8 @@ rac_add_gtest(rac_test_cell_units
 # The controller with ports the test hands it (a data area in memory, ptys nobody answers, a
 # fake or the hardware's scenario port): lifecycle, refusals, guards. No processes.
 rac_add_gtest(rac_test_cell_controller
-  SOURCES controller/test_cell_controller.cpp
-  LIBS rac_cell rac_console_text LABELS "unit;concurrency" TIMEOUT 120)
+  SOURCES controller/test_cell_controller.cpp controller/test_sampler_thread.cpp
+  LIBS rac_cell rac_console_text rac_jr3sim LABELS "unit;concurrency" TIMEOUT 120)
 # The whole pipeline (rac + cellsim as processes) on the lock-step clock.
 rac_add_gtest(rac_test_cell_pipeline
   SOURCES test_campaign_e2e.cpp

@@ -12,8 +12,7 @@ rac_add_gtest(rac_test_jr3_reader
 set(rac_jr3_sampler_sources
   ${PROJECT_SOURCE_DIR}/rt/cell/sampler/sampler_config.cpp
   ${PROJECT_SOURCE_DIR}/rt/cell/sampler/sampler.cpp
-  ${PROJECT_SOURCE_DIR}/rt/cell/sampler/steady_state_capture.cpp
-  ${PROJECT_SOURCE_DIR}/rt/cell/sampler/sampler_loop.cpp)
+  ${PROJECT_SOURCE_DIR}/rt/cell/sampler/steady_state_capture.cpp)
 
 rac_add_gtest(rac_test_jr3_processes
   SOURCES test_jr3sim_processes.cpp ${rac_jr3_sampler_sources}
@@ -25,7 +24,7 @@ rac_add_gtest(rac_test_jr3_sampler
   LIBS rac_jr3sim LABELS unit)
 
 rac_add_gtest(rac_test_jr3_capture
-  SOURCES test_capture.cpp test_sampler_loop.cpp ${rac_jr3_sampler_sources}
+  SOURCES test_capture.cpp ${rac_jr3_sampler_sources}
   LIBS rac_jr3sim LABELS "unit;concurrency")
 
 # A real card is identified (PCI ids, channels, units word) before anything is written to it.

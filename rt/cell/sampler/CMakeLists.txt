@@ -4,5 +4,4 @@ target_sources(rac_cell PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/sampler.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/sample_flags.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/steady_state_capture.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/sampler_loop.cpp
 )
