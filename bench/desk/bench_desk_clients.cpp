@@ -23,7 +23,7 @@
 #include "io/console/command_registry.hpp"
 #include "nnc/kb_file.hpp"
 #include "rt/cell/campaign/cell_figures.hpp"
-#include "rt/cell/campaign/simulated_cell.hpp"
+#include "rt/cell/campaign/cellsim_links.hpp"
 #include "rt/cell/desk/desk_server.hpp"
 #include "rt/cell/desk/desk_status.hpp"
 
@@ -89,7 +89,7 @@ RunFigures run_once(int clients, double seconds, const std::filesystem::path& ou
   const auto kb =
       rac::nnc::load_knowledge_base(config_dir / config.nnc.kb, profile.learning.kb_capacity);
   std::filesystem::create_directories(out);
-  SimulatedCell sim({config_dir, "circular-chamfered", 1, "real", out / "cellsim.log"}, config);
+  CellsimLinks sim({config_dir, "circular-chamfered", 1, "real", out / "cellsim.log"}, config);
   desk::DeskFeed feed;
   CellController cell(config, profile, kb, sim.take_links(), out);
   cell.set_observer(&feed);

@@ -12,7 +12,7 @@ add_library(rac_cell STATIC
   campaign/report_comparison.cpp
   campaign/report_reader.cpp
   campaign/run_identity.cpp
-  campaign/simulated_cell.cpp
+  campaign/cellsim_links.cpp
   config/kb_paths.cpp
   campaign/trace_csv.cpp
   config/learning_profile_file.cpp

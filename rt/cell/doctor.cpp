@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "rt/cell/campaign/simulated_cell.hpp"
+#include "rt/cell/campaign/cellsim_links.hpp"
 #include "rt/cell/config/rac_config.hpp"
 #include "rt/core/realtime_thread.hpp"
 #include "rt/core/rt_capability.hpp"
@@ -17,7 +17,7 @@ namespace rac::cell {
 namespace {
 
 // The placement rac.toml asks for (defaults when it cannot be read), the simulator's
-// threads as rac starts them on the real clock (simulated_cell.hpp).
+// threads as rac starts them on the real clock (cellsim_links.hpp).
 std::vector<rt::ThreadSetup> planned_threads() {
   RacConfig config;
   try {

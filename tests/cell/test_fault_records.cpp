@@ -13,7 +13,7 @@
 #include "nnc/kb_file.hpp"
 #include "rt/cell/campaign/campaign_report.hpp"
 #include "rt/cell/campaign/cell_figures.hpp"
-#include "rt/cell/campaign/simulated_cell.hpp"
+#include "rt/cell/campaign/cellsim_links.hpp"
 #include "rt/cell/config/learning_profile_file.hpp"
 #include "rt/cell/config/rac_config.hpp"
 #include "rt/cell/controller/cell_controller.hpp"
@@ -49,7 +49,7 @@ TEST(FaultRecords, AnInjectedFreezeIsAnInjectedSensorFaultAndAFreezeNobodyInject
   const CellProfile profile = load_profile(profile_path(config_dir, config.nnc.profile));
   const auto kb =
       rac::nnc::load_knowledge_base(config_dir / config.nnc.kb, profile.learning.kb_capacity);
-  SimulatedCell sim({config_dir, "circular-chamfered", 3, "sim", dir / "cellsim.log"}, config);
+  CellsimLinks sim({config_dir, "circular-chamfered", 3, "sim", dir / "cellsim.log"}, config);
   CampaignReport report;
   report.campaign = "fault-records";
   std::vector<std::string> log;

@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "nnc/kb_file.hpp"
-#include "rt/cell/campaign/simulated_cell.hpp"
+#include "rt/cell/campaign/cellsim_links.hpp"
 #include "rt/cell/config/learning_profile_file.hpp"
 #include "rt/cell/config/rac_config.hpp"
 #include "rt/cell/controller/cell_controller.hpp"
@@ -69,7 +69,7 @@ struct Cell {
   CellProfile profile = load_profile(profile_path(config_dir, config.nnc.profile));
   rac::nnc::KnowledgeBase kb =
       rac::nnc::load_knowledge_base(config_dir / config.nnc.kb, profile.learning.kb_capacity);
-  SimulatedCell sim{{config_dir, "circular-chamfered", 3, "sim", dir / "cellsim.log"}, config};
+  CellsimLinks sim{{config_dir, "circular-chamfered", 3, "sim", dir / "cellsim.log"}, config};
 };
 
 const InsertionPlan kPlan{"circular-chamfered", {0.4, -0.3, 0.0}, rac::nnc::LearningState::kOn, ""};

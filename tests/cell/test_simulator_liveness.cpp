@@ -17,7 +17,7 @@
 #include "nnc/kb_file.hpp"
 #include "rt/cell/campaign/campaign_loop.hpp"
 #include "rt/cell/campaign/campaign_runner.hpp"
-#include "rt/cell/campaign/simulated_cell.hpp"
+#include "rt/cell/campaign/cellsim_links.hpp"
 #include "rt/cell/config/learning_profile_file.hpp"
 #include "rt/cell/config/rac_config.hpp"
 #include "rt/cell/console/console_params_text.hpp"
@@ -83,7 +83,7 @@ Outcome two_insertions(Stall stall, double timeout_s = 0.2) {
   rac::test::TempDir dir;
   Loaded l;
   l.config.supervisor.timeout_s = timeout_s;
-  SimulatedCell sim({l.config_dir, "circular-chamfered", 3, "sim", dir / "cellsim.log"}, l.config);
+  CellsimLinks sim({l.config_dir, "circular-chamfered", 3, "sim", dir / "cellsim.log"}, l.config);
   CellLinks links = sim.take_links();
   Staller staller(links.simulator_pid, stall);
   CellController cell(l.config, l.profile, l.kb, std::move(links), dir / "out");
@@ -136,7 +136,7 @@ TEST(SimulatorLiveness, ADeadSimulatorIsReportedAtOnceAsItsOwnErrorNamingItsProc
   rac::test::TempDir dir;
   Loaded l;
   l.config.supervisor.timeout_s = 60;  // a report that waited for the timeout would say so
-  SimulatedCell sim({l.config_dir, "circular-chamfered", 3, "sim", dir / "cellsim.log"}, l.config);
+  CellsimLinks sim({l.config_dir, "circular-chamfered", 3, "sim", dir / "cellsim.log"}, l.config);
   CellLinks links = sim.take_links();
   const pid_t pid = links.simulator_pid;
   CellController cell(l.config, l.profile, l.kb, std::move(links), dir / "out");

@@ -10,10 +10,10 @@
 
 #include "io/jr3/csv_replay.hpp"
 #include "nnc/kb_file.hpp"
-#include "rt/cell/console/console_params_text.hpp"
-#include "rt/cell/campaign/simulated_cell.hpp"
+#include "rt/cell/campaign/cellsim_links.hpp"
 #include "rt/cell/config/learning_profile_file.hpp"
 #include "rt/cell/config/rac_config.hpp"
+#include "rt/cell/console/console_params_text.hpp"
 #include "rt/cell/controller/cell_controller.hpp"
 #include "rt/cell/recording/replay_check.hpp"
 #include "tests/support/temp_dir.hpp"
@@ -35,7 +35,7 @@ Recorded record_one_insertion(const rac::test::TempDir& dir) {
   const CellProfile profile = load_profile(profile_path(config_dir, config.nnc.profile));
   const auto kb =
       rac::nnc::load_knowledge_base(config_dir / config.nnc.kb, profile.learning.kb_capacity);
-  SimulatedCell sim({config_dir, "circular-chamfered", 3, "sim", dir / "cellsim.log"}, config);
+  CellsimLinks sim({config_dir, "circular-chamfered", 3, "sim", dir / "cellsim.log"}, config);
   CellController cell(config, profile, kb, sim.take_links(), dir / "out");
   (void)cell.recorder().start(dir / "rec");
   Recorded r;

@@ -16,7 +16,7 @@
 #include "rt/cell/app/console_control.hpp"
 #include "rt/cell/app/record_commands.hpp"
 #include "rt/cell/app/service_notifier.hpp"
-#include "rt/cell/campaign/simulated_cell.hpp"
+#include "rt/cell/campaign/cellsim_links.hpp"
 #include "rt/cell/config/learning_profile_file.hpp"
 #include "rt/cell/config/rac_config.hpp"
 #include "rt/cell/console/console_status_text.hpp"
@@ -263,15 +263,15 @@ int RunCommand::run() {
         load_profile(profile_path(config_dir, profile_.empty() ? config.nnc.profile : profile_));
     const nnc::KnowledgeBase kb =
         nnc::load_knowledge_base(config_dir / config.nnc.kb, profile.learning.kb_capacity);
-    std::unique_ptr<SimulatedCell> sim;
+    std::unique_ptr<CellsimLinks> sim;
     std::optional<jr3::MappedArea> jr3;
     if (out_dir_.empty())
       out_dir_ = (std::filesystem::path(config.telemetry.dir) / "daemon").string();
     std::filesystem::create_directories(out_dir_);
     if (config.sensor.source == "sim") {
-      sim = std::make_unique<SimulatedCell>(
-          SimulatedCellOptions{config_dir, "circular-chamfered", 1, clock_,
-                               std::filesystem::path(out_dir_) / "cellsim.log"},
+      sim = std::make_unique<CellsimLinks>(
+          CellsimOptions{config_dir, "circular-chamfered", 1, clock_,
+                         std::filesystem::path(out_dir_) / "cellsim.log"},
           config);
     }
     CellController cell(config, profile, kb, sim ? sim->take_links() : hardware_links(config, jr3),

@@ -7,7 +7,7 @@
 #include "io/jr3/mapping.hpp"
 #include "nnc/kb_file.hpp"
 #include "rt/cell/campaign/campaign_loop.hpp"
-#include "rt/cell/campaign/simulated_cell.hpp"
+#include "rt/cell/campaign/cellsim_links.hpp"
 #include "rt/cell/config/learning_profile_file.hpp"
 #include "rt/cell/config/rac_config.hpp"
 #include "rt/cell/controller/cell_controller.hpp"
@@ -48,7 +48,7 @@ CampaignReport run_campaign(const CampaignOptions& o) {
   const RunIdentity identity =
       identify_run(config, profile_path(o.config_dir, plan.profile), plan.seed);
 
-  SimulatedCell sim(
+  CellsimLinks sim(
       {o.config_dir, plan.insertions.front().parts, plan.seed, o.clock, o.out_dir / "cellsim.log"},
       config);
   CellController cell(config, profile, kb, sim.take_links(), o.out_dir);

@@ -2,7 +2,7 @@
 // The scenario port: what only a simulated cell can do to the world the controller works in —
 // choose the parts, place them at an insertion's start offset, home the arm, and inject VAL and
 // JR3 faults. The simulated cell implements it over cellsim's supervisor commands (PARTS, PLACE,
-// HOME, FAULT, SENSOR; rt/cell/campaign/simulated_cell.hpp). On the hardware the operator sets
+// HOME, FAULT, SENSOR; rt/cell/campaign/simulated_scenario.hpp). On the hardware the operator sets
 // the parts up and faults are real: hardware_scenario() refuses each command with a reason that
 // says so, and stages an insertion by doing nothing (the parts are where the operator put them).
 #include <cstdint>

@@ -20,8 +20,8 @@
 #include <vector>
 
 #include "io/jr3/mapping.hpp"
+#include "rt/cell/campaign/cellsim_links.hpp"
 #include "rt/cell/campaign/cellsim_process.hpp"
-#include "rt/cell/campaign/simulated_cell.hpp"
 #include "rt/cell/config/rac_config.hpp"
 #include "rt/cell/sampler/sampler.hpp"
 #include "rt/core/periodic_loop.hpp"

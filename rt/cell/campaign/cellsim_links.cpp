@@ -1,4 +1,4 @@
-#include "rt/cell/campaign/simulated_cell.hpp"
+#include "rt/cell/campaign/cellsim_links.hpp"
 
 #include "rt/cell/campaign/simulated_scenario.hpp"
 #include "rt/core/shared_memory.hpp"
@@ -15,8 +15,7 @@ std::vector<std::string> simulator_placement(const ThreadsConfig& t) {
           "--val-cpu", std::to_string(t.alter_cpu),   "--val-priority", below(t.alter_priority)};
 }
 
-SimulatedCell::SimulatedCell(const SimulatedCellOptions& o, const RacConfig& config)
-    : config_(config) {
+CellsimLinks::CellsimLinks(const CellsimOptions& o, const RacConfig& config) : config_(config) {
   std::vector<std::string> args{"--config-dir", o.config_dir.string(),
                                 "--parts",      o.parts,
                                 "--seed",       std::to_string(o.seed),
@@ -40,7 +39,7 @@ SimulatedCell::SimulatedCell(const SimulatedCellOptions& o, const RacConfig& con
   jr3_ = jr3::open_sim_area(process_->link("jr3"));
 }
 
-CellLinks SimulatedCell::take_links() {
+CellLinks CellsimLinks::take_links() {
   rt::Clock* clock = sim_clock_ ? static_cast<rt::Clock*>(&*sim_clock_) : &rt::real_clock();
   return CellLinks{clock,
                    jr3_.area,

@@ -1,6 +1,8 @@
 #pragma once
 // The links to a simulated cell: cellsim started as a child process, its lock-step clock
 // (or the real clock), its JR3 data area and both serial lines, ready for a CellController.
+// (The simulated cell itself, the arm and the contact model inside cellsim, is
+// rac::sim::SimulatedCell in io/sim; this is only the host's end of it.)
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -15,7 +17,7 @@
 
 namespace rac::cell {
 
-struct SimulatedCellOptions {
+struct CellsimOptions {
   std::filesystem::path config_dir;
   std::string parts = "circular-chamfered";
   std::uint64_t seed = 1;
@@ -28,10 +30,10 @@ struct SimulatedCellOptions {
 /// (io/sim/cell_process.hpp).
 std::vector<std::string> simulator_placement(const ThreadsConfig& threads);
 
-class SimulatedCell {
+class CellsimLinks {
  public:
   /// Starts cellsim and opens its links. @throw CellsimError, rt::SharedMemoryError
-  SimulatedCell(const SimulatedCellOptions& options, const RacConfig& config);
+  CellsimLinks(const CellsimOptions& options, const RacConfig& config);
   /// The links, once: the controller takes the serial lines.
   CellLinks take_links();
   void stop() { process_->stop(); }
