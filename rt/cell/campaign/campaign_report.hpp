@@ -14,10 +14,10 @@
 #include <vector>
 
 #include "rt/cell/campaign/display_units.hpp"
-#include "rt/cell/report/fault_record.hpp"
-#include "rt/cell/report/loop_figures.hpp"
 #include "rt/cell/campaign/run_identity.hpp"
 #include "rt/cell/insertion/insertion_report.hpp"
+#include "rt/cell/report/fault_record.hpp"
+#include "rt/cell/report/loop_figures.hpp"
 #include "rt/core/latency_histogram.hpp"
 
 namespace rac::cell {
