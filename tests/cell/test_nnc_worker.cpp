@@ -17,45 +17,14 @@
 #include "rt/core/shared_memory.hpp"
 #include "rt/core/sim_clock.hpp"
 #include "tests/support/alloc_counter.hpp"
+#include "tests/support/thread_seen.hpp"
 
 namespace rac::cell {
 namespace {
 
-// What a job saw of the thread it ran on.
-struct Seen {
-  std::thread::id id;
-  std::string name;
-  int cpu = -1;
-  int policy = -1;
-  int priority = -1;
-};
-
-Seen look_at_self() {
-  Seen seen;
-  seen.id = std::this_thread::get_id();
-  char name[16] = {};
-  pthread_getname_np(pthread_self(), name, sizeof name);
-  seen.name = name;
-  seen.cpu = sched_getcpu();
-  sched_param param{};
-  if (pthread_getschedparam(pthread_self(), &seen.policy, &param) == 0) {
-    seen.priority = param.sched_priority;
-  }
-  return seen;
-}
-
-// Whether this process may use SCHED_FIFO, asked by a throwaway thread (not the worker), so a
-// worker that wrongly failed to get it is not taken for an unprivileged host.
-bool fifo_permitted() {
-  bool permitted = false;
-  std::thread probe([&] {
-    sched_param param{};
-    param.sched_priority = 1;
-    permitted = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param) == 0;
-  });
-  probe.join();
-  return permitted;
-}
+using Seen = rac::test::ThreadSeen;
+using rac::test::fifo_permitted;
+using rac::test::look_at_self;
 
 InsertionReport report_of(int index) {
   InsertionReport r;

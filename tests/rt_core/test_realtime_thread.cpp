@@ -21,50 +21,13 @@
 #include <thread>
 
 #include "rt/core/realtime_thread.hpp"
+#include "tests/support/thread_seen.hpp"
 
 namespace {
 
-// What the body of a thread saw of itself.
-struct SeenFromInside {
-  std::string name;
-  int cpu = -2;
-  int policy = -1;
-  int priority = -1;
-  int allowed_cpus = -1;      // CPUs in its affinity mask
-  bool allowed_cpu0 = false;  // CPU 0 among them
-};
-
-SeenFromInside look_at_self() {
-  SeenFromInside seen;
-  char name[16] = {};
-  pthread_getname_np(pthread_self(), name, sizeof name);
-  seen.name = name;
-  seen.cpu = sched_getcpu();
-  sched_param param{};
-  if (pthread_getschedparam(pthread_self(), &seen.policy, &param) == 0) {
-    seen.priority = param.sched_priority;
-  }
-  cpu_set_t set;
-  CPU_ZERO(&set);
-  if (sched_getaffinity(0, sizeof set, &set) == 0) {
-    seen.allowed_cpus = CPU_COUNT(&set);
-    seen.allowed_cpu0 = CPU_ISSET(0, &set);
-  }
-  return seen;
-}
-
-// True when this process may put a thread under SCHED_FIFO (asked by a throwaway thread, not
-// by the code under test).
-bool fifo_permitted() {
-  bool permitted = false;
-  std::thread probe([&] {
-    sched_param param{};
-    param.sched_priority = 1;
-    permitted = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param) == 0;
-  });
-  probe.join();
-  return permitted;
-}
+using SeenFromInside = rac::test::ThreadSeen;
+using rac::test::fifo_permitted;
+using rac::test::look_at_self;
 
 TEST(RealtimeThread, TheThreadRunsWithTheRequestedNameCpuPolicyAndPriority) {
   const bool privileged = fifo_permitted();
