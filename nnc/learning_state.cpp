@@ -5,7 +5,7 @@
 
 namespace rac::nnc {
 namespace {
-constexpr std::array<std::string_view, 4> kNames = {"ON", "OFF", "START", "STOP"};
+constexpr std::array<std::string_view, 4> kStateNames = {"ON", "OFF", "START", "STOP"};
 
 bool equal_ignoring_case(std::string_view a, std::string_view b) noexcept {
   if (a.size() != b.size()) return false;
@@ -16,11 +16,13 @@ bool equal_ignoring_case(std::string_view a, std::string_view b) noexcept {
 }
 }  // namespace
 
-std::string_view to_string(LearningState s) noexcept { return kNames[static_cast<std::size_t>(s)]; }
+std::string_view to_string(LearningState s) noexcept {
+  return kStateNames[static_cast<std::size_t>(s)];
+}
 
 std::optional<LearningState> parse_learning_state(std::string_view text) noexcept {
-  for (std::size_t i = 0; i < kNames.size(); ++i) {
-    if (equal_ignoring_case(text, kNames[i])) return static_cast<LearningState>(i);
+  for (std::size_t i = 0; i < kStateNames.size(); ++i) {
+    if (equal_ignoring_case(text, kStateNames[i])) return static_cast<LearningState>(i);
   }
   return std::nullopt;
 }

@@ -8,7 +8,7 @@
 
 namespace rac::nnc {
 namespace {
-constexpr std::array<std::string_view, kMotionCount> kNames = {
+constexpr std::array<std::string_view, kMotionCount> kMotionNames = {
     "X+", "X-", "Y+", "Y-", "Z+", "Z-", "Rx+", "Rx-", "Ry+", "Ry-", "Rz+", "Rz-"};
 }  // namespace
 
@@ -17,11 +17,11 @@ Motion motion_for(int axis, int sign) noexcept {
   return static_cast<Motion>(axis * 2 + (sign > 0 ? 0 : 1));
 }
 
-std::string_view to_string(Motion m) noexcept { return kNames[index_of(m)]; }
+std::string_view to_string(Motion m) noexcept { return kMotionNames[index_of(m)]; }
 
 std::optional<Motion> parse_motion(std::string_view text) noexcept {
   for (const Motion m : kAllMotions) {
-    if (kNames[index_of(m)] == text) return m;
+    if (kMotionNames[index_of(m)] == text) return m;
   }
   return std::nullopt;
 }

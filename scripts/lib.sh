@@ -9,6 +9,11 @@ else
   RAC_LAUNCHER=()
 fi
 if command -v ninja >/dev/null 2>&1; then RAC_GENERATOR=(-G Ninja); else RAC_GENERATOR=(); fi
+# Unity builds: each target's sources compiled eight to a translation unit, so Eigen, toml++,
+# CLI11 and GoogleTest are parsed once per eight files, not once per file (a clean Release
+# build on the 2-core machine: 692 s without, about 300 s with). RAC_UNITY=OFF builds file by
+# file (what clang-tidy and an include-what-you-use check want).
+RAC_UNITY_ARGS=(-DCMAKE_UNITY_BUILD="${RAC_UNITY:-ON}" -DCMAKE_UNITY_BUILD_BATCH_SIZE=8)
 
 # rac_configure DIR [cmake args...]: configures DIR (log in DIR.configure.log). A folder
 # configured earlier with another generator is configured anew.
@@ -20,7 +25,7 @@ rac_configure() {
     rm -rf "${RAC_ROOT:?}/$dir"
   fi
   cmake -S "$RAC_ROOT" -B "$RAC_ROOT/$dir" "${RAC_GENERATOR[@]}" "${RAC_LAUNCHER[@]}" \
-    -DCMAKE_BUILD_TYPE=Release "$@" >"$RAC_ROOT/$dir.configure.log" 2>&1 ||
+    "${RAC_UNITY_ARGS[@]}" -DCMAKE_BUILD_TYPE=Release "$@" >"$RAC_ROOT/$dir.configure.log" 2>&1 ||
     { cat "$RAC_ROOT/$dir.configure.log"; return 1; }
 }
 

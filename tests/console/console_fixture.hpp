@@ -17,6 +17,9 @@
 
 namespace rac::console::test {
 
+// The TCP listener's token in the tests that turn TCP on.
+inline constexpr const char* kToken = "s3cret-token-0123456789";
+
 /// Collects the server's log lines; wait_for() blocks until one contains a needle.
 class LogCapture {
  public:

@@ -14,8 +14,6 @@
 namespace rac::console::test {
 namespace {
 
-constexpr const char* kToken = "s3cret-token-0123456789";
-
 bool contains(const std::optional<std::string>& line, std::string_view needle) {
   return line && line->find(needle) != std::string::npos;
 }

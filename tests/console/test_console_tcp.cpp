@@ -12,8 +12,6 @@
 namespace rac::console::test {
 namespace {
 
-constexpr const char* kToken = "s3cret-token-0123456789";
-
 ServerConfig with_tcp(std::string address = "127.0.0.1", std::string token = kToken) {
   ServerConfig config;
   config.tcp = TcpListenerConfig{std::move(address), 0, std::move(token)};

@@ -24,14 +24,14 @@
 #include <cmath>
 
 #include "io/sim/contact_model.hpp"
+#include "tests/sim/contact_moves.hpp"
 #include "tests/sim/sim_test_parts.hpp"
 
 namespace rac::sim {
 namespace {
 
-Pose6 pose(double x, double y, double z, double rx = 0, double ry = 0, double rz = 0) {
-  return {x, y, z, rx, ry, rz};
-}
+using test::descend;
+using test::pose;
 
 // The geometry these closed forms are checked on: BRIEF's parts with a 4 mm chamfer fixed
 // here, so the checks do not move when the cell's chamfer is calibrated.
@@ -62,17 +62,6 @@ Wrench mirror_y(const Wrench& w) {
 
 double gap(const Wrench& a, const Wrench& b) {
   return (a.force_lb - b.force_lb).norm() + (a.moment_lbin - b.moment_lbin).norm();
-}
-
-// Descends straight down in `steps` increments from `from` to `to` (ALTER-like increments).
-ContactResult descend(ContactModel& m, const Pose6& from, const Pose6& to, int steps) {
-  m.reset(from);
-  for (int k = 1; k <= steps; ++k) {
-    const double t = static_cast<double>(k) / steps;
-    m.move_to(pose(from.x_mm + t * (to.x_mm - from.x_mm), from.y_mm + t * (to.y_mm - from.y_mm),
-                   from.z_mm + t * (to.z_mm - from.z_mm), to.rx_deg, to.ry_deg, to.rz_deg));
-  }
-  return m.result();
 }
 
 // [W82] / BRIEF: sliding down a 45° chamfer, fx / fz = (1 - mu) / (1 + mu), toward the axis,

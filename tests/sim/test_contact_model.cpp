@@ -6,11 +6,15 @@
 #include <cmath>
 
 #include "io/sim/contact_model.hpp"
+#include "tests/sim/contact_moves.hpp"
 #include "tests/sim/sim_test_parts.hpp"
 #include "tests/support/alloc_counter.hpp"
 
 namespace rac::sim {
 namespace {
+
+using test::descend;
+using test::pose;
 
 // BRIEF's geometry (a 4 mm chamfer, mu 0.3), which these cases are written for, whatever the
 // shipped files are calibrated to.
@@ -19,21 +23,6 @@ PartsConfig shipped_parts(const std::string& name) {
   if (p.chamfered()) p.chamfer_width_mm = 4.0;
   p.friction = 0.3;
   return p;
-}
-
-Pose6 pose(double x, double y, double z, double rx = 0, double ry = 0, double rz = 0) {
-  return {x, y, z, rx, ry, rz};
-}
-
-// Descends from `from` to `to` in `steps` equal commanded moves, like ALTER increments.
-const ContactResult& descend(ContactModel& m, const Pose6& from, const Pose6& to, int steps) {
-  m.reset(from);
-  for (int k = 1; k <= steps; ++k) {
-    const double t = static_cast<double>(k) / steps;
-    m.move_to(pose(from.x_mm + t * (to.x_mm - from.x_mm), from.y_mm + t * (to.y_mm - from.y_mm),
-                   from.z_mm + t * (to.z_mm - from.z_mm), to.rx_deg, to.ry_deg, to.rz_deg));
-  }
-  return m.result();
 }
 
 TEST(ContactModel, FreeSpaceGivesZeroWrenchAndTheCommandedPose) {

@@ -50,30 +50,29 @@ using console::CommandCall;
 using console::ErrorCode;
 using console::Reply;
 
-Reply ok(std::string text) { return Reply::success(std::move(text)); }
-
 // ---- command groups --------------------------------------------------------------------
 
 void add_status(console::CommandRegistry& reg, CellController& cell, console::JobRunner& jobs,
                 ConsoleSession& s) {
   reg.add_simple("status", "controller state: clock, safety, knowledge base, link, RT",
                  [&](const CommandCall&) {
-                   return ok(status_line(cell) + " job=" +
-                             (jobs.running() ? jobs.running_topic() : std::string("none")));
+                   return Reply::success(
+                       status_line(cell) +
+                       " job=" + (jobs.running() ? jobs.running_topic() : std::string("none")));
                  });
   reg.add_simple("result", "the last finished job's outcome (insert, campaign, kb, ...)",
                  [&](const CommandCall&) {
                    std::lock_guard lock(s.mutex);
-                   return ok(s.last_job);
+                   return Reply::success(s.last_job);
                  });
   reg.add_simple("latency", "histogram summaries of the three loops and the ALTER deadline monitor",
-                 [&](const CommandCall&) { return ok(latency_line(cell)); });
+                 [&](const CommandCall&) { return Reply::success(latency_line(cell)); });
   reg.add_simple("faults", "the event log (safety trips, link events)", [&](const CommandCall&) {
     const auto events = cell.event_log();
     std::string out = std::to_string(events.size()) + " events";
     const std::size_t from = events.size() > 20 ? events.size() - 20 : 0;
     for (std::size_t i = from; i < events.size(); ++i) out += " | " + events[i];
-    return ok(out);
+    return Reply::success(out);
   });
 }
 
@@ -85,14 +84,14 @@ void add_safety(console::CommandRegistry& reg, CellController& cell, console::Jo
                     [&](const CommandCall&) {
                       cell.safety().trip(SafetyCause::kOperatorStop, cell.clock().now());
                       (void)jobs.cancel_waiting("by the operator's stop");
-                      return ok("holding after the present step");
+                      return Reply::success("holding after the present step");
                     });
   reg.add_emergency("estop", "safe state now: zero increments, NNC paused, jobs stopped",
                     [&](const CommandCall&) {
                       cell.safety().trip(SafetyCause::kEmergencyStop, cell.clock().now());
                       (void)jobs.cancel_waiting("by the operator's estop");
                       jobs.request_stop();
-                      return ok("safe state");
+                      return Reply::success("safe state");
                     });
   reg.add_simple("reset",
                  "leave the safe state (only for causes that are gone; never the e-stop: "
@@ -124,7 +123,7 @@ void add_safety(console::CommandRegistry& reg, CellController& cell, console::Jo
            [&](const CommandCall& c) {
              try {
                cell.inject(parse_inject_spec(c.args[0]));
-               return ok("planned " + c.args[0]);
+               return Reply::success("planned " + c.args[0]);
              } catch (const InjectSpecError& e) {
                return Reply::error(ErrorCode::kBadArguments, e.what());
              }
@@ -141,8 +140,8 @@ void add_learning(console::CommandRegistry& reg, CellController& cell, console::
            [&](const CommandCall& c) {
              // One parser (nnc's) and one field (the cell's): `get learning` and `status` read it.
              cell.set_learning(*nnc::parse_learning_state(c.args[0]));
-             return ok("learning " + std::string(nnc::to_string(cell.learning())) +
-                       " from the next insertion");
+             return Reply::success("learning " + std::string(nnc::to_string(cell.learning())) +
+                                   " from the next insertion");
            }});
   reg.add({"teach",
            {console::choice("motion", {"X+", "X-", "Y+", "Y-", "Z+", "Z-", "Rx+", "Rx-", "Ry+",
@@ -234,15 +233,15 @@ void add_params(console::CommandRegistry& reg, CellController& cell, ConsoleSess
              std::lock_guard lock(s.mutex);
              const auto& p = c.args[0];
              if (p == "learning")
-               return ok("learning " + std::string(nnc::to_string(cell.learning())));
-             if (p == "parts") return ok("parts " + s.parts);
+               return Reply::success("learning " + std::string(nnc::to_string(cell.learning())));
+             if (p == "parts") return Reply::success("parts " + s.parts);
              if (p == "offset") {
                char buf[96];
                std::snprintf(buf, sizeof buf, "offset %.3f %.3f %.3f", s.offset[0], s.offset[1],
                              s.offset[2]);
-               return ok(buf);
+               return Reply::success(buf);
              }
-             return ok(p + " " + get_param(cell, p));
+             return Reply::success(p + " " + get_param(cell, p));
            }});
   reg.add({"set",
            {console::choice("param", {"max_steps", "end_depth_mm"}),
@@ -253,7 +252,7 @@ void add_params(console::CommandRegistry& reg, CellController& cell, ConsoleSess
            [&](const CommandCall& c) {
              const auto err = set_param(cell, c.args[0], *console::parse_number(c.args[1]));
              if (!err.empty()) return Reply::error(ErrorCode::kBadArguments, err);
-             return ok(c.args[0] + " " + c.args[1]);
+             return Reply::success(c.args[0] + " " + c.args[1]);
            }});
 }
 
@@ -268,7 +267,7 @@ void add_jobs(console::CommandRegistry& reg, console::JobRunner& jobs, ConsoleSe
                    out += " waiting=" + std::to_string(waiting.size()) +
                           " limit=" + std::to_string(console::JobRunner::kMaxWaiting);
                    for (const auto& topic : waiting) out += " " + topic;
-                   return ok(out);
+                   return Reply::success(out);
                  });
   reg.add({"jobs queue",
            {console::choice("on|off", {"on", "off"})},
@@ -280,16 +279,16 @@ void add_jobs(console::CommandRegistry& reg, console::JobRunner& jobs, ConsoleSe
              std::lock_guard lock(s.mutex);
              if (c.args[0] == "off") {
                s.refuse_when_busy.insert(c.client);
-               return ok("jobs queue off: a job while another runs gets ERR busy");
+               return Reply::success("jobs queue off: a job while another runs gets ERR busy");
              }
              s.refuse_when_busy.erase(c.client);
-             return ok("jobs queue on: a job while another runs waits its turn");
+             return Reply::success("jobs queue on: a job while another runs waits its turn");
            }});
   reg.add_simple("jobs cancel", "drop the waiting jobs (the running one goes on; 'stop' ends it)",
                  [&](const CommandCall&) {
-                   return ok("cancelled " +
-                             std::to_string(jobs.cancel_waiting("by 'jobs cancel'")) +
-                             " waiting job(s)");
+                   return Reply::success("cancelled " +
+                                         std::to_string(jobs.cancel_waiting("by 'jobs cancel'")) +
+                                         " waiting job(s)");
                  });
 }
 

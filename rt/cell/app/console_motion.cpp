@@ -16,8 +16,6 @@ using console::CommandCall;
 using console::ErrorCode;
 using console::Reply;
 
-Reply ok(std::string text) { return Reply::success(std::move(text)); }
-
 std::string insertion_summary(const InsertionReport& r) {
   char buf[256];
   std::snprintf(buf, sizeof buf,
@@ -233,7 +231,8 @@ void add_placement(console::CommandRegistry& reg, ConsoleSession& s) {
              std::lock_guard lock(s.mutex);
              s.offset = {*console::parse_number(c.args[0]), *console::parse_number(c.args[1]),
                          *console::parse_number(c.args[2])};
-             return ok("next insertion at " + c.args[0] + " " + c.args[1] + " " + c.args[2]);
+             return Reply::success("next insertion at " + c.args[0] + " " + c.args[1] + " " +
+                                   c.args[2]);
            }});
   reg.add({"parts",
            {{"name", console::non_empty()}},
@@ -249,7 +248,7 @@ void add_placement(console::CommandRegistry& reg, ConsoleSession& s) {
                                    "parts " + c.args[0] + ": no " + file.string());
              }
              s.parts = c.args[0];
-             return ok("parts " + c.args[0]);
+             return Reply::success("parts " + c.args[0]);
            }});
 }
 

@@ -10,7 +10,8 @@ namespace rac::cell {
 
 /// Every call must return within microseconds and never block on a peer: on_sample runs on
 /// the drain thread for every telemetry sample (no allocation, no lock), on_event on whichever
-/// thread logs an event, on_step and on_insertion on the control thread.
+/// thread logs an event, on_step and on_insertion on the NNC worker thread (rac-nnc, which
+/// runs every insertion; rt/cell/nnc_worker).
 class CellObserver {
  public:
   virtual ~CellObserver() = default;

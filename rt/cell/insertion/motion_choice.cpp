@@ -7,13 +7,13 @@
 
 namespace rac::cell {
 namespace {
-constexpr std::array<std::string_view, 8> kNames = {"explore", "rule", "nnc",    "twist",
-                                                    "lateral", "away", "reflex", "default"};
-static_assert(kNames.size() == static_cast<std::size_t>(MotionSource::kDefault) + 1);
+constexpr std::array<std::string_view, 8> kSourceNames = {"explore", "rule", "nnc",    "twist",
+                                                          "lateral", "away", "reflex", "default"};
+static_assert(kSourceNames.size() == static_cast<std::size_t>(MotionSource::kDefault) + 1);
 }  // namespace
 
 std::string_view to_string(MotionSource source) noexcept {
-  return kNames[static_cast<std::size_t>(source)];
+  return kSourceNames[static_cast<std::size_t>(source)];
 }
 
 nnc::Motion reflex_motion(const Wrench& w, const nnc::FtScaling& scaling) {

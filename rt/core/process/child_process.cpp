@@ -16,7 +16,7 @@ extern char** environ;
 namespace rac::rt {
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using SteadyClock = std::chrono::steady_clock;
 
 std::string failure(const std::string& what, int error_number) {
   return what + ": " + std::strerror(error_number);
@@ -138,9 +138,9 @@ std::vector<char*> c_strings(const std::vector<std::string>& strings) {
 // glibc 2.36's <sys/pidfd.h> declares pidfd_open without C linkage: the system call itself.
 int open_pidfd(pid_t pid) { return static_cast<int>(::syscall(SYS_pidfd_open, pid, 0)); }
 
-int poll_timeout_ms(Clock::time_point until) {
-  const auto left = until - Clock::now();
-  if (left <= Clock::duration::zero()) return 0;
+int poll_timeout_ms(SteadyClock::time_point until) {
+  const auto left = until - SteadyClock::now();
+  if (left <= SteadyClock::duration::zero()) return 0;
   return static_cast<int>(std::chrono::ceil<std::chrono::milliseconds>(left).count());
 }
 
@@ -267,14 +267,14 @@ std::optional<ExitStatus> ChildProcess::try_wait() {
 }
 
 std::optional<ExitStatus> ChildProcess::wait_for(std::chrono::nanoseconds timeout) {
-  const auto until = Clock::now() + timeout;
+  const auto until = SteadyClock::now() + timeout;
   for (;;) {
     if (try_wait()) return status_;
     if (pid_ <= 0) return std::nullopt;
     pollfd p{pidfd_.get(), POLLIN, 0};
     const int ready = ::poll(&p, 1, poll_timeout_ms(until));
     if (ready < 0 && errno != EINTR) throw ProcessError(failure(program_ + ": poll", errno), errno);
-    if (ready == 0 && Clock::now() >= until) return try_wait();
+    if (ready == 0 && SteadyClock::now() >= until) return try_wait();
   }
 }
 

@@ -20,12 +20,13 @@ std::optional<std::string> LineReader::buffered_line() {
 }
 
 std::optional<std::string> LineReader::next(std::chrono::nanoseconds timeout) {
-  using Clock = std::chrono::steady_clock;
-  const auto until = Clock::now() + timeout;
+  using SteadyClock = std::chrono::steady_clock;
+  const auto until = SteadyClock::now() + timeout;
   for (;;) {
     if (auto line = buffered_line()) return line;
     if (ended_) return std::nullopt;
-    const auto left = std::chrono::ceil<std::chrono::milliseconds>(until - Clock::now()).count();
+    const auto left =
+        std::chrono::ceil<std::chrono::milliseconds>(until - SteadyClock::now()).count();
     pollfd p{fd_, POLLIN, 0};
     const int ready = ::poll(&p, 1, static_cast<int>(std::max<long long>(left, 0)));
     if (ready < 0 && errno == EINTR) continue;

@@ -14,7 +14,7 @@ extern char** environ;
 namespace rac::rt {
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using SteadyClock = std::chrono::steady_clock;
 
 // Writes what the pipe takes now. A child that closed its stdin gets no more input: the
 // write's SIGPIPE is blocked in this thread and taken back, so it cannot end the parent.
@@ -52,18 +52,20 @@ ProcessOutput run_to_end(SpawnOptions options, std::string_view input,
   ChildProcess child(options);
   ProcessOutput result;
   if (input.empty()) child.stdin_pipe().reset();
-  const auto until = Clock::now() + timeout;
+  const auto until = SteadyClock::now() + timeout;
   while (child.stdout_pipe() || child.stderr_pipe()) {
     pollfd p[3] = {{child.stdin_pipe().get(), POLLOUT, 0},
                    {child.stdout_pipe().get(), POLLIN, 0},
                    {child.stderr_pipe().get(), POLLIN, 0}};  // -1 entries are skipped
-    const auto left = std::chrono::ceil<std::chrono::milliseconds>(until - Clock::now()).count();
+    const auto left =
+        std::chrono::ceil<std::chrono::milliseconds>(until - SteadyClock::now()).count();
     if (left <= 0 || (::poll(p, 3, static_cast<int>(left)) < 0 && errno != EINTR)) break;
     if (p[0].revents != 0) feed(child.stdin_pipe(), input);
     if (p[1].revents != 0) drain(child.stdout_pipe(), result.out);
     if (p[2].revents != 0) drain(child.stderr_pipe(), result.err);
   }
-  const auto status = child.wait_for(std::max(until - Clock::now(), Clock::duration::zero()));
+  const auto status =
+      child.wait_for(std::max(until - SteadyClock::now(), SteadyClock::duration::zero()));
   if (!status) {
     (void)child.stop(std::chrono::nanoseconds::zero());
     throw ProcessError(child.program() + " did not end in " +
