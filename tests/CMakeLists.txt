@@ -13,6 +13,13 @@ target_compile_definitions(rac_test_support PRIVATE
   RAC_DEFAULT_BIN_DIR="${CMAKE_BINARY_DIR}/bin" RAC_DEFAULT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   RAC_PYTHON3="${Python3_EXECUTABLE}")
 
+# The tests' own code is compiled at RAC_TEST_OPTIMIZATION (-O1), whatever the build type: the
+# product's libraries and programs they link and run keep the build's flags (-O3 in Release),
+# and the suite's code is half of what a build compiles (a unity TU of tests takes ~2x as long
+# at -O3 as at -O1, more under ASan).
+set(RAC_TEST_OPTIMIZATION "-O1" CACHE STRING "Optimisation flag for the test programs' own code")
+target_compile_options(rac_test_support PRIVATE ${RAC_TEST_OPTIMIZATION})
+
 # rac_add_gtest(NAME SOURCES a.cpp... LIBS lib... LABELS unit|concurrency|integration|fault)
 function(rac_add_gtest name)
   cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
@@ -20,6 +27,7 @@ function(rac_add_gtest name)
     set(T_TIMEOUT 120)
   endif()
   add_executable(${name} ${T_SOURCES})
+  target_compile_options(${name} PRIVATE ${RAC_TEST_OPTIMIZATION})
   target_link_libraries(${name} PRIVATE ${T_LIBS} rac_test_support GTest::gtest_main rac_warnings)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_LIST ${name}_TESTS
                        PROPERTIES TIMEOUT ${T_TIMEOUT})
@@ -34,12 +42,11 @@ function(rac_add_gtest name)
 endfunction()
 
 add_subdirectory(rt_core)
-foreach(layer nnc jr3 val sim cell console desk recording)
+foreach(layer nnc jr3 val sim cell console)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
     add_subdirectory(${layer})
   endif()
 endforeach()
-add_subdirectory(app)
 add_subdirectory(report)   # report.json against docs/report.schema.json, strict CSV traces, rac plot
 add_subdirectory(install)  # the Debian package, DESTDIR install, find_package(rac)
 add_subdirectory(product)  # no product target compiles simulator code

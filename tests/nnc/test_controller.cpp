@@ -7,16 +7,11 @@
 #include "nnc/controller.hpp"
 #include "nnc/derived_pkb.hpp"
 #include "nnc/errors.hpp"
+#include "nnc/wrench.hpp"
 #include "tests/support/alloc_counter.hpp"
 
 namespace rac::nnc {
 namespace {
-
-Wrench wrench(double fx, double fy, double fz, double mx, double my, double mz) {
-  Wrench w;
-  w << fx, fy, fz, mx, my, mz;
-  return w;
-}
 
 LearningProfile small_profile() {
   LearningProfile p;
@@ -28,25 +23,25 @@ NncController make(const LearningProfile& p = small_profile(), PkbKind kind = Pk
   return NncController(p, FtScaling{}, derived_pkb(kind));
 }
 
-const Wrench kPressAndPush = wrench(3, 0, 3, 0, 0, 0);  // not a PKB pattern
+const Wrench kPressAndPush = wrench_of(3, 0, 3, 0, 0, 0);  // not a PKB pattern
 
 TEST(NncController, PredictsThePrimitiveMotions) {
   NncController nnc = make();
   EXPECT_EQ(nnc.predict(Wrench::Zero()).motion, Motion::kZMinus);
-  EXPECT_EQ(nnc.predict(wrench(0, 0, 9, 0, 0, 0)).motion, Motion::kZPlus);
-  EXPECT_EQ(nnc.predict(wrench(6, 0, 0, 0, 0, 0)).motion, Motion::kXPlus);
-  EXPECT_EQ(nnc.predict(wrench(0, -6, 0, 0, 0, 0)).motion, Motion::kYMinus);
-  EXPECT_EQ(nnc.predict(wrench(0, 0, 0, 0, 0, -6)).motion, Motion::kRzMinus);
+  EXPECT_EQ(nnc.predict(wrench_of(0, 0, 9, 0, 0, 0)).motion, Motion::kZPlus);
+  EXPECT_EQ(nnc.predict(wrench_of(6, 0, 0, 0, 0, 0)).motion, Motion::kXPlus);
+  EXPECT_EQ(nnc.predict(wrench_of(0, -6, 0, 0, 0, 0)).motion, Motion::kYMinus);
+  EXPECT_EQ(nnc.predict(wrench_of(0, 0, 0, 0, 0, -6)).motion, Motion::kRzMinus);
   EXPECT_EQ(nnc.last_rebuild().categories, 12);
   EXPECT_TRUE(nnc.last_rebuild().converged);
 }
 
 TEST(NncController, FlagsClampedAndInvalidWrenches) {
   NncController nnc = make();
-  const auto clamped = nnc.predict(wrench(40, 0, 0, 0, 0, 0));
+  const auto clamped = nnc.predict(wrench_of(40, 0, 0, 0, 0, 0));
   EXPECT_EQ(clamped.clamped_mask, 1);
   EXPECT_EQ(clamped.motion, Motion::kXPlus);
-  const auto nan = nnc.predict(wrench(std::nan(""), 0, 0, 0, 0, 0));
+  const auto nan = nnc.predict(wrench_of(std::nan(""), 0, 0, 0, 0, 0));
   EXPECT_FALSE(nan.motion);
   EXPECT_EQ(nan.reason, NoMotionReason::kInvalidWrench);
   EXPECT_EQ(nnc.stats().no_predictions, 1u);
@@ -57,7 +52,7 @@ TEST(NncController, LearnsAGoodPairAndThenPredictsIt) {
   nnc.begin_insertion(1, LearningState::kOn);
   ASSERT_NE(nnc.predict(kPressAndPush).motion, Motion::kYPlus);
   const StepOutcome out =
-      nnc.observe(kPressAndPush, Motion::kYPlus, wrench(0.2, 0, 0.2, 0, 0, 0), false);
+      nnc.observe(kPressAndPush, Motion::kYPlus, wrench_of(0.2, 0, 0.2, 0, 0, 0), false);
   EXPECT_EQ(out.selection.decision, Decision::kLearn);
   EXPECT_TRUE(out.learnt);
   EXPECT_EQ(nnc.knowledge_base().size(), 13u);
@@ -77,9 +72,9 @@ TEST(NncController, RecallAndErrorDecisionsLearnNothing) {
   nnc.begin_insertion(1, LearningState::kOn);
   auto out = nnc.observe(kPressAndPush, Motion::kZPlus, Wrench::Zero(), false);  // Z axis
   EXPECT_EQ(out.selection.reason, DecisionReason::kInsertionAxisMotion);
-  out = nnc.observe(kPressAndPush, Motion::kXMinus, wrench(2, 0, 2, 0, 0, 0), false);
+  out = nnc.observe(kPressAndPush, Motion::kXMinus, wrench_of(2, 0, 2, 0, 0, 0), false);
   EXPECT_EQ(out.selection.decision, Decision::kRecall);
-  out = nnc.observe(kPressAndPush, Motion::kXMinus, wrench(20, 0, 0, 0, 0, 0), false);
+  out = nnc.observe(kPressAndPush, Motion::kXMinus, wrench_of(20, 0, 0, 0, 0, 0), false);
   EXPECT_EQ(out.selection.decision, Decision::kErrorRecovery);
   EXPECT_FALSE(out.learnt);
   EXPECT_EQ(nnc.knowledge_base().size(), 12u);
@@ -97,21 +92,21 @@ TEST(NncController, LearningStatesOffStopAndStart) {
   nnc.begin_insertion(2, LearningState::kOff);  // PKB only: the learnt pair is not used
   EXPECT_EQ(nnc.last_rebuild().pairs, 12);
   EXPECT_NE(nnc.predict(kPressAndPush).motion, Motion::kYPlus);
-  auto out = nnc.observe(wrench(0, 3, 3, 0, 0, 0), Motion::kXPlus, Wrench::Zero(), false);
+  auto out = nnc.observe(wrench_of(0, 3, 3, 0, 0, 0), Motion::kXPlus, Wrench::Zero(), false);
   EXPECT_EQ(out.skip, LearnSkip::kStateInhibits);
   EXPECT_EQ(nnc.knowledge_base().learnt_size(), 1u);  // kept, unused
 
   nnc.begin_insertion(3, LearningState::kStop);  // EKB used, frozen
   EXPECT_EQ(nnc.last_rebuild().pairs, 13);
   EXPECT_EQ(nnc.predict(kPressAndPush).motion, Motion::kYPlus);
-  out = nnc.observe(wrench(0, 3, 3, 0, 0, 0), Motion::kXPlus, Wrench::Zero(), false);
+  out = nnc.observe(wrench_of(0, 3, 3, 0, 0, 0), Motion::kXPlus, Wrench::Zero(), false);
   EXPECT_EQ(out.skip, LearnSkip::kStateInhibits);
   EXPECT_EQ(nnc.knowledge_base().size(), 13u);
 
   nnc.begin_insertion(4, LearningState::kStart);  // back to the PKB, then learn again
   EXPECT_EQ(nnc.knowledge_base().size(), 12u);
   EXPECT_NE(nnc.predict(kPressAndPush).motion, Motion::kYPlus);
-  out = nnc.observe(wrench(0, 3, 3, 0, 0, 0), Motion::kXPlus, Wrench::Zero(), false);
+  out = nnc.observe(wrench_of(0, 3, 3, 0, 0, 0), Motion::kXPlus, Wrench::Zero(), false);
   EXPECT_TRUE(out.learnt);
   EXPECT_EQ(nnc.stats().insertion, 4u);
   EXPECT_EQ(nnc.stats().new_patterns, 1u);
@@ -189,7 +184,7 @@ TEST(NncController, RecordsTimingOfPredictAndRetrain) {
   EXPECT_EQ(nnc.stats().retrain.max_ns, 5000);
   EXPECT_EQ(nnc.stats().processing_ns, 1000 + 5000);
   clock.cost = 0;  // a recall is not timed as work: nothing changes
-  (void)nnc.observe(kPressAndPush, Motion::kXMinus, wrench(2, 0, 2, 0, 0, 0), false);
+  (void)nnc.observe(kPressAndPush, Motion::kXMinus, wrench_of(2, 0, 2, 0, 0, 0), false);
   EXPECT_EQ(nnc.stats().processing_ns, 6000);
 
   // The next insertion starts its processing time at zero; predict and retrain keep theirs.
@@ -214,7 +209,7 @@ TEST(NncControllerNoAlloc, BeginPredictObserveAndRebuildAllocateNothing) {
     for (std::uint32_t insertion = 1; insertion <= 4; ++insertion) {
       nnc.begin_insertion(insertion, insertion == 3 ? LearningState::kStart : LearningState::kOn);
       for (int step = 0; step < 10; ++step) {
-        const Wrench before = wrench(0.3 * step, -0.2 * step, 2 + 0.1 * step, 0.1 * step, 0, 0);
+        const Wrench before = wrench_of(0.3 * step, -0.2 * step, 2 + 0.1 * step, 0.1 * step, 0, 0);
         (void)nnc.predict(before);
         learnt += nnc.observe(before, Motion::kXPlus, before * 0.05, false).learnt ? 1 : 0;
       }

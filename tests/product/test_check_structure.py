@@ -63,6 +63,28 @@ class CheckStructure(unittest.TestCase):
             self.assertIn(text, out)
         return out
 
+    # (d) tests mirror the folders of rt/cell
+
+    def test_tests_in_the_folders_of_rt_cell_pass(self):
+        self.assert_passes({
+            "rt/cell/safety/safety.hpp": "#pragma once\n",
+            "tests/cell/CMakeLists.txt": "\n",
+            "tests/cell/safety/test_safety.cpp": "\n",
+        })
+
+    def test_a_test_beside_the_folders_fails_naming_it(self):
+        self.assert_fails({
+            "rt/cell/safety/safety.hpp": "#pragma once\n",
+            "tests/cell/test_safety.cpp": "\n",
+        }, "BROKEN mirror rule: tests/cell/test_safety.cpp: not in a folder of rt/cell")
+
+    def test_a_test_folder_rt_cell_does_not_have_fails_naming_it(self):
+        self.assert_fails({
+            "rt/cell/safety/safety.hpp": "#pragma once\n",
+            "tests/cell/safty/test_safety.cpp": "\n",
+        }, "BROKEN mirror rule: tests/cell/safty/test_safety.cpp: tests/cell/safty/ has no "
+           "rt/cell/safty/ to mirror")
+
     # (a) folder cycles
 
     def test_an_acyclic_tree_passes(self):

@@ -11,7 +11,7 @@
 //   finish(): the report's figures
 //
 // run_insertion() (insertion_procedure.hpp) is the loop over it; a test drives it through fake
-// ports (tests/cell/test_insertion_step.cpp). The step knows no thread, device or clock beyond
+// ports (tests/cell/insertion/test_insertion_step.cpp). The step knows no thread, device or clock beyond
 // its context: it waits only through the ports (the settle on the cell's clock, ALTER
 // confirmations). It allocates (traces, report text), so it runs off the real-time threads.
 #include <functional>

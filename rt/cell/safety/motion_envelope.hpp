@@ -11,7 +11,7 @@
 // [-down_mm, +up_mm], and the total rotation sqrt(drx² + dry² + drz²) <= rotation_deg.
 //
 // Thread rule: one thread (the NNC worker) sets the origin and checks. check() is
-// allocation-free, lock-free and noexcept (tests/cell/test_motion_envelope.cpp counts).
+// allocation-free, lock-free and noexcept (tests/cell/safety/test_motion_envelope.cpp counts).
 #include <cstdint>
 #include <optional>
 

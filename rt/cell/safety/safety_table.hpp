@@ -11,7 +11,7 @@
 //   name, words   report.json's fault records and results, the console, the desk
 //
 // The README's safety paragraph is this table (readme_safety_paragraph(); a test compares them),
-// and tests/cell/test_safety_table.cpp walks it row by row.
+// and tests/cell/safety/test_safety_table.cpp walks it row by row.
 //
 // Thread rules: all data is constexpr; every function is noexcept and allocation-free (RT safe)
 // except readme_safety_paragraph().

@@ -1,7 +1,7 @@
 // The fault scheduler on its own (rt/cell/faults/fault_scheduler.hpp): each planned fault is
 // released exactly once, at its step, insertion or session; a cycle fault VAL did not reach is
 // planned again, one it reached is not; each injected sensor fault explains one trip. The end-to-
-// end versions of these rules are tests/cell/test_faults_once.cpp (processes, slow).
+// end versions of these rules are tests/cell/faults/test_faults_once.cpp (processes, slow).
 #include <gtest/gtest.h>
 
 #include "rt/cell/faults/fault_scheduler.hpp"

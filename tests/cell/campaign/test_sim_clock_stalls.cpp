@@ -12,7 +12,7 @@
 #include <sstream>
 #include <string>
 
-#include "tests/cell/fault_campaign_run.hpp"
+#include "tests/cell/faults/fault_campaign_run.hpp"
 
 namespace {
 using rac::test::faults::CampaignRun;

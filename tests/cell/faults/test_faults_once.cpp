@@ -6,7 +6,7 @@
 
 #include <set>
 
-#include "tests/cell/fault_campaign_run.hpp"
+#include "tests/cell/faults/fault_campaign_run.hpp"
 
 namespace rac::test::faults {
 namespace {

@@ -1,11 +1,14 @@
 // The learning guards: each one vetoes exactly the credit it names and nothing else.
 #include <gtest/gtest.h>
 
+#include "nnc/wrench.hpp"
 #include "rt/cell/insertion/contact_cues.hpp"
 #include "rt/cell/insertion/learning_guards.hpp"
 
 namespace rac::cell {
 namespace {
+
+using nnc::wrench_of;
 
 using nnc::Motion;
 
@@ -108,31 +111,26 @@ TEST(LearningGuards, TheOriginalProfileHasNoGuards) {
 namespace rac::cell {
 namespace {
 
-Wrench wrench(double fx, double fy, double fz, double mx = 0, double my = 0, double mz = 0) {
-  Wrench w;
-  w << fx, fy, fz, mx, my, mz;
-  return w;
-}
-
 TEST(ContactCues, ReliefMovesAwayFromTheLargerLateralPush) {
-  EXPECT_EQ(lateral_relief(wrench(3, 1, 4)), nnc::Motion::kXPlus);  // chamfer on the -X side
-  EXPECT_EQ(lateral_relief(wrench(-1, -3, 4)), nnc::Motion::kYMinus);
-  EXPECT_EQ(lateral_relief(wrench(0.8, 0, 0.5)), std::nullopt) << "below 1 lb: too weak";
-  EXPECT_EQ(lateral_relief(wrench(1.2, 0, 6)), std::nullopt) << "below 0.3 fz: sliding friction";
+  EXPECT_EQ(lateral_relief(wrench_of(3, 1, 4)), nnc::Motion::kXPlus);  // chamfer on the -X side
+  EXPECT_EQ(lateral_relief(wrench_of(-1, -3, 4)), nnc::Motion::kYMinus);
+  EXPECT_EQ(lateral_relief(wrench_of(0.8, 0, 0.5)), std::nullopt) << "below 1 lb: too weak";
+  EXPECT_EQ(lateral_relief(wrench_of(1.2, 0, 6)), std::nullopt) << "below 0.3 fz: sliding friction";
 }
 
 TEST(ContactCues, AFlatFaceGivesNoCueButAnEdgeOrAChamferDoes) {
-  EXPECT_FALSE(has_lateral_cue(wrench(0.5, 0.3, 3), 1.0, 0.5));     // pressing on the face
-  EXPECT_TRUE(has_lateral_cue(wrench(2, 0, 3), 1.0, 0.5));          // the chamfer pushes sideways
-  EXPECT_TRUE(has_lateral_cue(wrench(0, 0, 3, 0, 2.5), 1.0, 0.5));  // the rim: a moment only
+  EXPECT_FALSE(has_lateral_cue(wrench_of(0.5, 0.3, 3), 1.0, 0.5));  // pressing on the face
+  EXPECT_TRUE(has_lateral_cue(wrench_of(2, 0, 3), 1.0, 0.5));       // the chamfer pushes sideways
+  EXPECT_TRUE(has_lateral_cue(wrench_of(0, 0, 3, 0, 2.5), 1.0, 0.5));  // the rim: a moment only
 }
 
 TEST(ContactCues, DirectionFollowsTheForceOrTheRimMoment) {
-  EXPECT_TRUE(moves_with_the_cue(nnc::Motion::kXPlus, wrench(2, 0, 3)));
-  EXPECT_FALSE(moves_with_the_cue(nnc::Motion::kXMinus, wrench(2, 0, 3)));
+  EXPECT_TRUE(moves_with_the_cue(nnc::Motion::kXPlus, wrench_of(2, 0, 3)));
+  EXPECT_FALSE(moves_with_the_cue(nnc::Motion::kXMinus, wrench_of(2, 0, 3)));
   EXPECT_TRUE(
-      moves_with_the_cue(nnc::Motion::kYPlus, wrench(0, 0, 3, -1, 0)));  // mx < 0: hole at +Y
-  EXPECT_TRUE(moves_with_the_cue(nnc::Motion::kRzPlus, wrench(2, 0, 3))) << "rotations: no check";
+      moves_with_the_cue(nnc::Motion::kYPlus, wrench_of(0, 0, 3, -1, 0)));  // mx < 0: hole at +Y
+  EXPECT_TRUE(moves_with_the_cue(nnc::Motion::kRzPlus, wrench_of(2, 0, 3)))
+      << "rotations: no check";
 }
 
 }  // namespace

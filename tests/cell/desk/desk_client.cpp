@@ -1,4 +1,4 @@
-#include "tests/desk/desk_client.hpp"
+#include "tests/cell/desk/desk_client.hpp"
 
 // clang-format off
 #include <utility>  // before Boost 1.74's asio: its awaitable.hpp uses std::exchange

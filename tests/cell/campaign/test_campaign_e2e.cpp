@@ -134,4 +134,4 @@ TEST(CampaignEndToEnd, AMissingCampaignIsAClearError) {
   EXPECT_NE(r.output.find("no-such-campaign"), std::string::npos) << r.output;
 }
 
-// Faults injected into the pipeline: tests/cell/test_campaign_faults.cpp.
+// Faults injected into the pipeline: tests/cell/faults/test_campaign_faults.cpp.

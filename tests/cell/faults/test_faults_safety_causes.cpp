@@ -7,7 +7,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "tests/cell/fault_campaign_run.hpp"
+#include "tests/cell/faults/fault_campaign_run.hpp"
 
 namespace rac::test::faults {
 namespace {

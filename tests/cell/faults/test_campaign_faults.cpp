@@ -25,7 +25,7 @@
 #include <vector>
 
 #include "nnc/kb_file.hpp"
-#include "tests/cell/fault_campaign_run.hpp"
+#include "tests/cell/faults/fault_campaign_run.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace {

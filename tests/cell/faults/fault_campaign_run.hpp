@@ -1,8 +1,8 @@
 #pragma once
-// Test support for the end-to-end fault tests of issue 14 (tests/cell/test_faults_*.cpp): one
-// `rac campaign` run in its own directory, its report, fault records and event log, and a
-// config copy with edits. tests/cell/test_campaign_faults.cpp builds its richer checks on the same
-// run.
+// Test support for the end-to-end fault tests of issue 14 (tests/cell/faults/test_faults_*.cpp):
+// one `rac campaign` run in its own directory, its report, fault records and event log, and a
+// config copy with edits. tests/cell/faults/test_campaign_faults.cpp builds its richer checks on
+// the same run.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 

@@ -1,4 +1,4 @@
-#include "tests/desk/desk_daemon.hpp"
+#include "tests/cell/desk/desk_daemon.hpp"
 
 #include <fstream>
 #include <regex>

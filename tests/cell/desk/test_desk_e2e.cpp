@@ -4,8 +4,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "tests/desk/desk_client.hpp"
-#include "tests/desk/desk_daemon.hpp"
+#include "tests/cell/desk/desk_client.hpp"
+#include "tests/cell/desk/desk_daemon.hpp"
 
 namespace {
 

@@ -12,8 +12,8 @@
 
 #include "io/console/client_connection.hpp"
 #include "rt/core/process/child_process.hpp"
-#include "tests/desk/desk_client.hpp"
-#include "tests/desk/desk_daemon.hpp"
+#include "tests/cell/desk/desk_client.hpp"
+#include "tests/cell/desk/desk_daemon.hpp"
 
 namespace {
 

@@ -8,19 +8,16 @@
 #include <set>
 
 #include "nnc/derived_pkb.hpp"
+#include "nnc/wrench.hpp"
 #include "rt/cell/insertion/insertion_procedure.hpp"
 #include "rt/cell/insertion/insertion_step.hpp"
 
 namespace rac::cell {
 namespace {
 
-using nnc::Motion;
+using nnc::wrench_of;
 
-Wrench wrench(double fx, double fy, double fz, double mx = 0, double my = 0, double mz = 0) {
-  Wrench w;
-  w << fx, fy, fz, mx, my, mz;
-  return w;
-}
+using nnc::Motion;
 
 // VAL's side: the pose moves by each increment. Move number `fail_at` (1-based) fails, after
 // `on_fail` ran (the real port trips the cause that refused it: envelope, link, ...).
@@ -81,13 +78,13 @@ Wrench free_space(const Pose&) { return Wrench::Zero(); }
 
 // A push from the -X side until the tip has moved 0.2 mm along X+, free space after: the
 // PKB's X+ relieves it completely (a pair the selection learns), then the way down is free.
-Wrench push_until_x_plus(const Pose& p) { return p[0] < 0.2 ? wrench(6, 0, 0) : Wrench::Zero(); }
+Wrench push_until_x_plus(const Pose& p) { return p[0] < 0.2 ? wrench_of(6, 0, 0) : Wrench::Zero(); }
 
 // Free space down to 0.2 mm below the top face, then a stiff face (100 lb/mm): the first
 // step that reaches it reads 20 lb, beyond the selection's F_limit of 15.
 Wrench stiff_face(const Pose& p) {
   const double below_face = -8.2 - p[2];
-  return below_face > 0 ? wrench(0, 0, 100 * below_face) : Wrench::Zero();
+  return below_face > 0 ? wrench_of(0, 0, 100 * below_face) : Wrench::Zero();
 }
 
 nnc::LearningProfile small_profile() {
@@ -201,7 +198,7 @@ TEST(InsertionStep, TheStepLimitEndsInATimeout) {
 
 TEST(InsertionStep, BackAndForthWithoutProgressIsAnOscillation) {
   // A push from whichever side the tip is not on: the PKB answers X- then X+ for ever.
-  Cell cell([](const Pose& p) { return p[0] < -0.1 ? wrench(6, 0, 0) : wrench(-6, 0, 0); });
+  Cell cell([](const Pose& p) { return p[0] < -0.1 ? wrench_of(6, 0, 0) : wrench_of(-6, 0, 0); });
   const InsertionReport r = cell.run();
   EXPECT_EQ(r.result, "oscillation") << r.comment;
   EXPECT_EQ(r.comment, "back and forth without progress");
@@ -214,7 +211,7 @@ TEST(InsertionStep, BackAndForthWithoutProgressIsAnOscillation) {
 
 TEST(InsertionStep, NoMotionForAContactPatternStops) {
   // An empty knowledge base answers nothing; in contact nobody else has a motion.
-  Cell cell([](const Pose&) { return wrench(0, 0, 5); }, nnc::KnowledgeBase(64));
+  Cell cell([](const Pose&) { return wrench_of(0, 0, 5); }, nnc::KnowledgeBase(64));
   const InsertionReport r = cell.run();
   EXPECT_EQ(r.result, "stopped");
   EXPECT_EQ(r.comment, "the network gave no motion for a contact pattern");
@@ -408,7 +405,7 @@ TEST(InsertionStep, TheFreeSpaceRuleDescendsWithoutAskingTheNetwork) {
 }
 
 TEST(InsertionStep, TheReflexAnswersWhenTheNetworkCannot) {
-  const auto pressing = [](const Pose&) { return wrench(0, 0, 5); };
+  const auto pressing = [](const Pose&) { return wrench_of(0, 0, 5); };
   Cell reflex(pressing, nnc::KnowledgeBase(64));
   reflex.ctx.settings.guards.reflex_when_unsure = true;
   std::optional<Motion> motion;
@@ -417,7 +414,7 @@ TEST(InsertionStep, TheReflexAnswersWhenTheNetworkCannot) {
 }
 
 TEST(InsertionStep, ALiftAgainstALateralPushBecomesTheMoveAwayFromIt) {
-  const auto chamfer = [](const Pose&) { return wrench(3, 0, 9); };
+  const auto chamfer = [](const Pose&) { return wrench_of(3, 0, 9); };
   Cell plain(chamfer);
   std::optional<Motion> predicted;
   ASSERT_EQ(first_source(plain, &predicted), MotionSource::kNnc);
@@ -450,7 +447,7 @@ TEST(InsertionStep, ABiasThatMovedSinceTheLastTareIsReported) {
   Cell cell(free_space);
   bool tared_before = false;
   cell.ctx.hooks.tared_before = &tared_before;
-  cell.sensor.bias_moved = wrench(0.4, 0, 0);
+  cell.sensor.bias_moved = wrench_of(0.4, 0, 0);
   EXPECT_EQ(cell.run().comment, "");  // the first tare has nothing to compare with
   EXPECT_TRUE(tared_before);
   cell.arm.now = Pose::Zero();

@@ -17,7 +17,7 @@
 
 #include "io/console/command_registry.hpp"
 #include "rt/cell/desk/desk_server.hpp"
-#include "tests/desk/desk_client.hpp"
+#include "tests/cell/desk/desk_client.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace {
