@@ -10,6 +10,9 @@ add_library(rac_desk STATIC
   desk_status.cpp
 )
 target_include_directories(rac_desk PUBLIC ${PROJECT_SOURCE_DIR})
+# Not unity-built: the two Beast files are the slowest of the project (34 s and 21 s at -O3),
+# and in one unity TU they were the build's long pole (134 s under ASan, on one core).
+set_target_properties(rac_desk PROPERTIES UNITY_BUILD OFF)
 target_link_libraries(rac_desk PUBLIC rac_cell rac_console_text rac_io_console Boost::boost
                                PRIVATE nlohmann_json::nlohmann_json spdlog::spdlog rac_warnings)
 target_compile_definitions(rac_desk PRIVATE RAC_SOURCE_DESK_WWW="${CMAKE_CURRENT_SOURCE_DIR}/www")

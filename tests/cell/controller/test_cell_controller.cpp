@@ -91,13 +91,14 @@ TEST(CellController, StartsItsLoopsFeedsTheDrainAndStops) {
   });
   (void)t.cell->start();
   EXPECT_TRUE(t.logged("started: sampler ")) << "no start-up line in the event log";
+  bool beat = false;
   {
     // The drain beats once the sampler loop has advanced: both threads run.
     std::unique_lock lock(m);
-    ASSERT_TRUE(cv.wait_for(lock, std::chrono::seconds(30), [&] { return beats > 0; }))
-        << "the drain never saw the sampler advance";
+    beat = cv.wait_for(lock, std::chrono::seconds(30), [&] { return beats > 0; });
   }
-  t.cell->stop();
+  t.cell->stop();  // before any return: the heartbeat signals this test's cv
+  ASSERT_TRUE(beat) << "the drain never saw the sampler advance";
   const std::uint64_t samples = t.cell->figures().sampler.samples;
   EXPECT_GT(samples, 0u);
   t.cell->stop();                                         // idempotent
