@@ -1,9 +1,11 @@
 # Shared by the scripts: configure and build one build folder.
 # Ninja and ccache are used when present (scripts/setup installs both): a rebuild of an
-# unchanged tree, or a second build folder of the same sources, then costs seconds.
+# unchanged tree, or a fresh clone in the same directory, then costs seconds. (CMake's unity
+# files #include the sources by absolute path, so a clone in another directory misses the
+# cache; RAC_UNITY=OFF shares it between clones at the price of the slower cold build.)
 if command -v ccache >/dev/null 2>&1; then
   export CCACHE_DIR=${CCACHE_DIR:-$HOME/.cache/ccache}
-  export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$RAC_ROOT}  # relative paths: clones share the cache
+  export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$RAC_ROOT}  # relative paths on the command line
   RAC_LAUNCHER=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
 else
   RAC_LAUNCHER=()
