@@ -23,6 +23,7 @@ set(RAC_SANITIZE "" CACHE STRING "Sanitizer build: '', 'address' (ASan+UBSan) or
 include(cmake/RacWarnings.cmake)
 include(cmake/RacDependencies.cmake)
 include(cmake/RacVersion.cmake)
+include(cmake/RacPrecompiledHeaders.cmake)
 include(GNUInstallDirs)
 
 add_subdirectory(cli)  # rac_cli: --version, exit codes, --help shared by every tool
@@ -44,3 +45,5 @@ endif()
 if(RAC_BUILD_FUZZ)
   add_subdirectory(fuzz)
 endif()
+# Every program that parses its command line with CLI11 reuses one precompiled header.
+rac_add_program_pch()

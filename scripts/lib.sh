@@ -6,6 +6,9 @@
 if command -v ccache >/dev/null 2>&1; then
   export CCACHE_DIR=${CCACHE_DIR:-$HOME/.cache/ccache}
   export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$RAC_ROOT}  # relative paths on the command line
+  # What ccache needs to cache compiles that use a precompiled header (ccache(1), "PRECOMPILED
+  # HEADERS"; cmake/RacPrecompiledHeaders.cmake): the .gch is newer than the compile that uses it.
+  export CCACHE_SLOPPINESS=${CCACHE_SLOPPINESS:-pch_defines,time_macros,include_file_mtime,include_file_ctime}
   RAC_LAUNCHER=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
 else
   RAC_LAUNCHER=()
@@ -13,9 +16,11 @@ fi
 if command -v ninja >/dev/null 2>&1; then RAC_GENERATOR=(-G Ninja); else RAC_GENERATOR=(); fi
 # Unity builds: each target's sources compiled eight to a translation unit, so Eigen, toml++,
 # CLI11 and GoogleTest are parsed once per eight files, not once per file (a clean Release
-# build on the 2-core machine: 692 s without, about 300 s with). RAC_UNITY=OFF builds file by
-# file (what clang-tidy and an include-what-you-use check want).
-RAC_UNITY_ARGS=(-DCMAKE_UNITY_BUILD="${RAC_UNITY:-ON}" -DCMAKE_UNITY_BUILD_BATCH_SIZE=8)
+# build on the 2-core machine: 692 s without, 471 s with). RAC_UNITY=OFF builds file by file
+# (what clang-tidy and an include-what-you-use check want; add RAC_PCH=OFF to leave out the
+# precompiled headers too, so that each file compiles with only what it includes).
+RAC_UNITY_ARGS=(-DCMAKE_UNITY_BUILD="${RAC_UNITY:-ON}" -DCMAKE_UNITY_BUILD_BATCH_SIZE=8
+                -DRAC_PCH="${RAC_PCH:-ON}")
 
 # rac_configure DIR [cmake args...]: configures DIR (log in DIR.configure.log). A folder
 # configured earlier with another generator is configured anew.

@@ -20,6 +20,10 @@ target_compile_definitions(rac_test_support PRIVATE
 set(RAC_TEST_OPTIMIZATION "-O1" CACHE STRING "Optimisation flag for the test programs' own code")
 target_compile_options(rac_test_support PRIVATE ${RAC_TEST_OPTIMIZATION})
 
+# The tests' precompiled header (cmake/RacPrecompiledHeaders.cmake): every rac_add_gtest
+# target reuses rac_test_pch's, built with the same flags.
+rac_add_test_pch()
+
 # rac_add_gtest(NAME SOURCES a.cpp... LIBS lib... LABELS unit|concurrency|integration|fault)
 function(rac_add_gtest name)
   cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
@@ -29,6 +33,7 @@ function(rac_add_gtest name)
   add_executable(${name} ${T_SOURCES})
   target_compile_options(${name} PRIVATE ${RAC_TEST_OPTIMIZATION})
   target_link_libraries(${name} PRIVATE ${T_LIBS} rac_test_support GTest::gtest_main rac_warnings)
+  rac_reuse_pch(${name} rac_test_pch)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_LIST ${name}_TESTS
                        PROPERTIES TIMEOUT ${T_TIMEOUT})
   # gtest_discover_tests splits a label list into separate arguments, so labels are set by a

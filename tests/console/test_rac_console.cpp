@@ -59,7 +59,10 @@ TEST_F(RacConsoleTest, SkipsBlankAndCommentLinesAndHandlesALastLineWithoutNewlin
 }
 
 TEST_F(RacConsoleTest, ReportsBadLinesFromStdinAsErr) {
-  const ConsoleRun run = pipe(std::string(300, 'x') + "\nstatus \x01\nstatus\n");
+  // Built in place: GCC 12 at -O1 reports a false -Warray-bounds on string(300, 'x') + "...".
+  std::string input(300, 'x');
+  input.append("\nstatus \x01\nstatus\n");
+  const ConsoleRun run = pipe(input);
   EXPECT_EQ(run.status, 1);
   EXPECT_EQ(run.out,
             "ERR line-too-long line of 300 bytes; the limit is 256\n"
