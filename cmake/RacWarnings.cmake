@@ -10,9 +10,17 @@ if(RAC_KEEP_ASSERTS)
 endif()
 
 # GCC 12's flow warnings misfire on sanitizer-instrumented code (in fmt, libstdc++ strings);
-# in those builds they stay warnings, not errors. The plain build keeps them as errors.
-set(RAC_SANITIZER_NOISE -Wno-error=array-bounds -Wno-error=stringop-overflow -Wno-error=restrict
-                        -Wno-error=maybe-uninitialized -Wno-error=null-dereference)
+# in those builds they stay warnings, not errors. The plain build keeps them as errors. (Clang
+# has neither the misfires nor some of these options.)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set(RAC_SANITIZER_NOISE -Wno-error=array-bounds -Wno-error=stringop-overflow
+                          -Wno-error=restrict -Wno-error=maybe-uninitialized
+                          -Wno-error=null-dereference)
+  set(RAC_TSAN_NOISE -Wno-error=tsan)
+else()
+  set(RAC_SANITIZER_NOISE "")
+  set(RAC_TSAN_NOISE "")
+endif()
 if(RAC_SANITIZE STREQUAL "address")
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
                       ${RAC_SANITIZER_NOISE})
@@ -21,7 +29,7 @@ if(RAC_SANITIZE STREQUAL "address")
 elseif(RAC_SANITIZE STREQUAL "thread")
   # GCC cannot instrument atomic_thread_fence; moodycamel's queues use fences and, under GCC,
   # mark those functions no_sanitize("thread") themselves. Keep the warning, not the error.
-  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer -Wno-error=tsan ${RAC_SANITIZER_NOISE})
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer ${RAC_TSAN_NOISE} ${RAC_SANITIZER_NOISE})
   add_link_options(-fsanitize=thread)
   add_compile_definitions(RAC_SANITIZED=1 RAC_TSAN=1)
 elseif(NOT RAC_SANITIZE STREQUAL "")

@@ -24,11 +24,18 @@ RAC_UNITY_ARGS=(-DCMAKE_UNITY_BUILD="${RAC_UNITY:-ON}" -DCMAKE_UNITY_BUILD_BATCH
 
 # rac_configure DIR [cmake args...]: configures DIR (log in DIR.configure.log). A folder
 # configured earlier with another generator is configured anew.
+# A folder configured earlier with another C++ compiler (CXX) is configured anew too: CMake
+# keeps the first compiler it found in the cache.
 rac_configure() {
-  local dir=$1
+  local dir=$1 cache
   shift
-  if [[ -f "$RAC_ROOT/$dir/CMakeCache.txt" ]] && ((${#RAC_GENERATOR[@]})) &&
-    ! grep -q '^CMAKE_GENERATOR:INTERNAL=Ninja$' "$RAC_ROOT/$dir/CMakeCache.txt"; then
+  cache="$RAC_ROOT/$dir/CMakeCache.txt"
+  if [[ -f $cache ]] && ((${#RAC_GENERATOR[@]})) &&
+    ! grep -q '^CMAKE_GENERATOR:INTERNAL=Ninja$' "$cache"; then
+    rm -rf "${RAC_ROOT:?}/$dir"
+  fi
+  if [[ -f $cache ]] &&
+    ! grep -qx "CMAKE_CXX_COMPILER:[A-Z]*=$(command -v "${CXX:-c++}")" "$cache"; then
     rm -rf "${RAC_ROOT:?}/$dir"
   fi
   cmake -S "$RAC_ROOT" -B "$RAC_ROOT/$dir" "${RAC_GENERATOR[@]}" "${RAC_LAUNCHER[@]}" \
