@@ -17,20 +17,20 @@ rac_add_gtest(rac_test_cell_controller
 # The whole pipeline (rac + cellsim as processes) on the lock-step clock.
 rac_add_gtest(rac_test_cell_pipeline
   SOURCES campaign/test_campaign_e2e.cpp
-  LIBS nlohmann_json::nlohmann_json LABELS "integration;pipeline" TIMEOUT 600)
+  LIBS rac_rt_core nlohmann_json::nlohmann_json LABELS "integration;pipeline" TIMEOUT 600)
 add_dependencies(rac_test_cell_pipeline rac cellsim)
 # One test per fault kind, injected end to end into a short campaign (`fault`: scripts/test
 # runs them one at a time; alter-stall runs on the real clock).
 rac_add_gtest(rac_test_cell_faults
   SOURCES faults/test_campaign_faults.cpp
-  LIBS rac_nnc nlohmann_json::nlohmann_json LABELS "integration;fault" TIMEOUT 300)
+  LIBS rac_nnc rac_rt_core nlohmann_json::nlohmann_json LABELS "integration;fault" TIMEOUT 300)
 add_dependencies(rac_test_cell_faults rac cellsim)
 # Issue 14's end-to-end fault tests (VAL e-stop, motion envelope, faults that fire once,
 # count streaks): `fault` label like the suite above; alter-stall ones run on the real clock.
 rac_add_gtest(rac_test_cell_faults_once
   SOURCES faults/test_faults_safety_causes.cpp faults/test_faults_once.cpp
           controller/test_kb_temporaries_e2e.cpp
-  LIBS nlohmann_json::nlohmann_json LABELS "integration;fault" TIMEOUT 300)
+  LIBS rac_rt_core nlohmann_json::nlohmann_json LABELS "integration;fault" TIMEOUT 300)
 add_dependencies(rac_test_cell_faults_once rac cellsim)
 # The report's fault records from a controller on the simulated cell, in-process: an injected
 # and a spurious sensor freeze told apart.
@@ -48,7 +48,7 @@ add_dependencies(rac_test_cell_liveness cellsim)
 # with the reason when strace is missing (scripts/setup installs it) or ptrace is refused.
 rac_add_gtest(rac_test_cell_sim_clock_stalls
   SOURCES campaign/test_sim_clock_stalls.cpp
-  LIBS nlohmann_json::nlohmann_json LABELS "integration;slow" TIMEOUT 600)
+  LIBS rac_rt_core nlohmann_json::nlohmann_json LABELS "integration;slow" TIMEOUT 600)
 add_dependencies(rac_test_cell_sim_clock_stalls rac cellsim)
 # The NNC worker thread (rt/cell/nnc_worker): its own thread and scheduling, order, errors,
 # stop with work in flight, no allocation on the queue path, the lock-step slot hand-over.

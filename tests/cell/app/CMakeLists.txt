@@ -9,7 +9,7 @@ add_dependencies(rac_test_app_console rac rac-console cellsim)
 
 rac_add_gtest(rac_test_app_compare
   SOURCES test_compare_e2e.cpp
-  LIBS nlohmann_json::nlohmann_json
+  LIBS rac_rt_core nlohmann_json::nlohmann_json
   LABELS "integration" TIMEOUT 120)
 add_dependencies(rac_test_app_compare rac)
 

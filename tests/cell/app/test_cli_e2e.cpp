@@ -6,27 +6,19 @@
 
 #include <chrono>
 #include <regex>
-#include <sstream>
 #include <string>
 
-#include "rt/core/process/child_process.hpp"
+#include "tests/support/program_run.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace {
 
-struct ToolRun {
-  int exit_code = -1;
-  std::string out;  // stdout
-  std::string err;  // stderr
-};
+using ToolRun = rac::test::ProgramRun;
 
 // Runs `tool args` (words without spaces) with stdin empty and stdout and stderr captured apart.
 ToolRun run(const std::string& tool, const std::string& args) {
-  rac::rt::SpawnOptions o{.argv = {(rac::test::bin_dir() / tool).string()}};
-  std::istringstream words(args);
-  for (std::string w; words >> w;) o.argv.push_back(w);
-  const auto r = rac::rt::run_to_end(o, "", std::chrono::seconds(120));
-  return ToolRun{r.status.code, r.out, r.err};
+  return rac::test::run_program(tool, args, rac::test::Stderr::kApart, {},
+                                std::chrono::seconds(120));
 }
 
 const char* const kTools[] = {"rac",     "rac-console", "rac-latency", "rac-nnc",

@@ -1,30 +1,20 @@
 // `rac compare A.json B.json [--plots DIR]` end to end on two hand-written reports of one
 // campaign, whose figures are small enough to check by hand.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cstdio>
 #include <fstream>
 #include <string>
 
+#include "tests/support/program_run.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace {
 
-struct RacRun {
-  int exit_code = -1;
-  std::string output;
-};
+using rac::test::ProgramRun;
 
-RacRun run_rac(const std::string& args) {
-  const std::string cmd = (rac::test::bin_dir() / "rac").string() + " " + args + " 2>&1";
-  RacRun r;
-  FILE* p = ::popen(cmd.c_str(), "r");
-  char buf[4096];
-  while (p != nullptr && std::fgets(buf, sizeof buf, p) != nullptr) r.output += buf;
-  const int status = p != nullptr ? ::pclose(p) : -1;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+ProgramRun run_rac(const std::string& args) {
+  return rac::test::run_program("rac", args, rac::test::Stderr::kMergedIntoOut);
 }
 
 std::string insertion(int index, const char* learning, const char* result, int align, int expl,
@@ -65,25 +55,25 @@ class CompareEndToEnd : public ::testing::Test {
 TEST_F(CompareEndToEnd, UnitsSiShowsTheForcesInNewtons) {
   const auto a = write("a.json", kReportA);
   const auto b = write("b.json", kReportB);
-  const RacRun si = run_rac("compare " + a + " " + b + " --units si");
-  ASSERT_EQ(si.exit_code, 0) << si.output;
-  EXPECT_NE(si.output.find("3 insertions, forces in N"), std::string::npos) << si.output;
+  const ProgramRun si = run_rac("compare " + a + " " + b + " --units si");
+  ASSERT_EQ(si.exit_code, 0) << si.out;
+  EXPECT_NE(si.out.find("3 insertions, forces in N"), std::string::npos) << si.out;
   // Insertion 2: A's 12 lb and B's 5 lb peaks, as 53.38 N and 22.24 N.
   EXPECT_NE(
-      si.output.find("timeout         30    0    80  53.38 | ok               5    2    35  22.24"),
+      si.out.find("timeout         30    0    80  53.38 | ok               5    2    35  22.24"),
       std::string::npos)
-      << si.output;
-  const RacRun lb = run_rac("compare " + a + " " + b);
-  EXPECT_NE(lb.output.find("3 insertions, forces in lb"), std::string::npos) << lb.output;
+      << si.out;
+  const ProgramRun lb = run_rac("compare " + a + " " + b);
+  EXPECT_NE(lb.out.find("3 insertions, forces in lb"), std::string::npos) << lb.out;
   EXPECT_EQ(run_rac("compare " + a + " " + b + " --units kN").exit_code, 2);
 }
 
 TEST_F(CompareEndToEnd, PrintsBothProfilesPerInsertionAndPerGroupWithTheirRatios) {
   const auto a = write("a.json", kReportA);
   const auto b = write("b.json", kReportB);
-  const RacRun r = run_rac("compare " + a + " " + b);
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  const auto& out = r.output;
+  const ProgramRun r = run_rac("compare " + a + " " + b);
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const auto& out = r.out;
   EXPECT_NE(out.find("compare campaign circular-chamfered, 3 insertions"), std::string::npos)
       << out;
   EXPECT_NE(out.find("A: profile original (" + a), std::string::npos) << out;
@@ -115,11 +105,11 @@ TEST_F(CompareEndToEnd, PrintsBothProfilesPerInsertionAndPerGroupWithTheirRatios
 
 TEST_F(CompareEndToEnd, WritesOnePlotWithBothProfiles) {
   if (std::system("command -v gnuplot > /dev/null 2>&1") != 0) GTEST_SKIP() << "no gnuplot";
-  const RacRun r = run_rac("compare " + write("a.json", kReportA) + " " +
-                           write("b.json", kReportB) + " --plots " + (dir_ / "plots").string());
-  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const ProgramRun r = run_rac("compare " + write("a.json", kReportA) + " " +
+                               write("b.json", kReportB) + " --plots " + (dir_ / "plots").string());
+  ASSERT_EQ(r.exit_code, 0) << r.out;
   const auto png = dir_ / "plots" / "comparison.png";
-  EXPECT_NE(r.output.find("plot: " + png.string()), std::string::npos) << r.output;
+  EXPECT_NE(r.out.find("plot: " + png.string()), std::string::npos) << r.out;
   ASSERT_TRUE(std::filesystem::exists(png));
   EXPECT_GT(std::filesystem::file_size(png), 1000u);
   std::ifstream gp(dir_ / "plots" / "comparison.gp");
@@ -133,42 +123,40 @@ TEST_F(CompareEndToEnd, WritesOnePlotWithBothProfiles) {
 TEST_F(CompareEndToEnd, BadFilesAreNamedWithTheirProblemAndExit2) {
   const auto a = write("a.json", kReportA);
   const auto missing = (dir_ / "missing.json").string();
-  RacRun r = run_rac("compare " + a + " " + missing);
+  ProgramRun r = run_rac("compare " + a + " " + missing);
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.output.find("rac compare: " + missing + ": cannot open"), std::string::npos)
-      << r.output;
+  EXPECT_NE(r.out.find("rac compare: " + missing + ": cannot open"), std::string::npos) << r.out;
 
   const auto garbage = write("garbage.json", "{\"campaign\": ");
   r = run_rac("compare " + garbage + " " + a);
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.output.find(garbage + ": not JSON"), std::string::npos) << r.output;
+  EXPECT_NE(r.out.find(garbage + ": not JSON"), std::string::npos) << r.out;
 
   std::string no_result = kReportB;
   no_result.replace(no_result.find("\"result\": \"ok\""), 14, "\"outcome\": \"ok\"");
   const auto bad_key = write("no-result.json", no_result);
   r = run_rac("compare " + a + " " + bad_key);
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.output.find(bad_key + ": insertions[1].result: missing"), std::string::npos)
-      << r.output;
+  EXPECT_NE(r.out.find(bad_key + ": insertions[1].result: missing"), std::string::npos) << r.out;
 
   std::string other = kReportB;
   other.replace(other.find("circular-chamfered"), 18, "square-chamfered");
   const auto other_file = write("other.json", other);
   r = run_rac("compare " + a + " " + other_file);
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.output.find(other_file + ": campaign 'square-chamfered' is not " + a +
-                          "'s campaign 'circular-chamfered'"),
+  EXPECT_NE(r.out.find(other_file + ": campaign 'square-chamfered' is not " + a +
+                       "'s campaign 'circular-chamfered'"),
             std::string::npos)
-      << r.output;
+      << r.out;
 
   std::string moved = kReportB;
   moved.replace(moved.rfind("[-2.5, -2.5, 0.0]"), 17, "[1.0, -2.5, 0.0]");
   const auto moved_file = write("moved.json", moved);
   r = run_rac("compare " + a + " " + moved_file);
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.output.find(moved_file + ": insertion 3 was run under other conditions"),
+  EXPECT_NE(r.out.find(moved_file + ": insertion 3 was run under other conditions"),
             std::string::npos)
-      << r.output;
+      << r.out;
 }
 
 }  // namespace

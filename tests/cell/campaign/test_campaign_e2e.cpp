@@ -2,30 +2,20 @@
 // the ALTER scheduler run an insertion over real ptys and shared memory on the lock-step clock.
 #include <gtest/gtest.h>
 
-#include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "tests/support/program_run.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace {
 
-struct RacRun {
-  int exit_code = -1;
-  std::string output;
-};
+using rac::test::ProgramRun;
 
-RacRun run_rac(const std::string& args) {
-  const std::string cmd = (rac::test::bin_dir() / "rac").string() + " " + args + " --config-dir " +
-                          (rac::test::source_dir() / "config").string() + " 2>&1";
-  RacRun r;
-  FILE* p = ::popen(cmd.c_str(), "r");
-  char buf[4096];
-  while (p != nullptr && std::fgets(buf, sizeof buf, p) != nullptr) r.output += buf;
-  const int status = p != nullptr ? ::pclose(p) : -1;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+ProgramRun run_rac(const std::string& args) {
+  return rac::test::run_program("rac", args, rac::test::Stderr::kMergedIntoOut,
+                                {"--config-dir", (rac::test::source_dir() / "config").string()});
 }
 
 nlohmann::json report(const rac::test::TempDir& d) {
@@ -50,9 +40,9 @@ nlohmann::json without_real_time(nlohmann::json j) {
 // of the controller or of the simulated cell: its own commit, which updates them.
 TEST(CampaignEndToEnd, OneInsertionRunsThroughTheThreeLoopsAndGivesItsKnownResult) {
   rac::test::TempDir d;
-  const RacRun r = run_rac("campaign circular-chamfered --insertions 1 --profile rac --out " +
-                           d.path().string());
-  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const ProgramRun r = run_rac("campaign circular-chamfered --insertions 1 --profile rac --out " +
+                               d.path().string());
+  ASSERT_EQ(r.exit_code, 0) << r.out;
   const auto j = report(d);
   EXPECT_EQ(j["clock"], "sim");
   EXPECT_EQ(j["profile"], "rac");
@@ -92,9 +82,9 @@ TEST(CampaignEndToEnd, OneInsertionRunsThroughTheThreeLoopsAndGivesItsKnownResul
   int rows = 0;
   for (std::string line; std::getline(trace, line);) ++rows;
   EXPECT_EQ(rows, 1 + 53);
-  EXPECT_NE(r.output.find("insertion 1/1: ok, 53 motions (1 alignment), 0 new patterns"),
+  EXPECT_NE(r.out.find("insertion 1/1: ok, 53 motions (1 alignment), 0 new patterns"),
             std::string::npos)
-      << r.output;
+      << r.out;
 }
 
 // Two runs of the same campaign give the same report, bar what is measured in real time: the
@@ -103,9 +93,9 @@ TEST(CampaignEndToEnd, TwoRunsOfACampaignGiveTheSameReport) {
   rac::test::TempDir first;
   rac::test::TempDir second;
   for (const auto* d : {&first, &second}) {
-    const RacRun r = run_rac("campaign circular-chamfered --insertions 2 --profile rac --out " +
-                             d->path().string());
-    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const ProgramRun r = run_rac("campaign circular-chamfered --insertions 2 --profile rac --out " +
+                                 d->path().string());
+    ASSERT_EQ(r.exit_code, 0) << r.out;
   }
   const auto a = without_real_time(report(first));
   const auto b = without_real_time(report(second));
@@ -121,17 +111,17 @@ TEST(CampaignEndToEnd, TwoRunsOfACampaignGiveTheSameReport) {
 
 TEST(CampaignEndToEnd, ABadFaultSpecIsRejectedBeforeAnythingStarts) {
   rac::test::TempDir d;
-  const RacRun r =
+  const ProgramRun r =
       run_rac("campaign circular-chamfered --inject warp@cycle=3 --out " + d.path().string());
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.output.find("unknown fault kind 'warp'"), std::string::npos) << r.output;
+  EXPECT_NE(r.out.find("unknown fault kind 'warp'"), std::string::npos) << r.out;
   EXPECT_FALSE(std::filesystem::exists(d / "report.json"));
 }
 
 TEST(CampaignEndToEnd, AMissingCampaignIsAClearError) {
-  const RacRun r = run_rac("campaign no-such-campaign");
+  const ProgramRun r = run_rac("campaign no-such-campaign");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.output.find("no-such-campaign"), std::string::npos) << r.output;
+  EXPECT_NE(r.out.find("no-such-campaign"), std::string::npos) << r.out;
 }
 
 // Faults injected into the pipeline: tests/cell/faults/test_campaign_faults.cpp.

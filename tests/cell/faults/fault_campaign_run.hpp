@@ -4,7 +4,6 @@
 // config copy with edits. tests/cell/faults/test_campaign_faults.cpp builds its richer checks on
 // the same run.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -19,6 +18,7 @@
 #include <utility>
 #include <vector>
 
+#include "tests/support/program_run.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace rac::test::faults {
@@ -116,14 +116,11 @@ inline std::map<std::string, long long> simulator_status(const CampaignRun& run)
 
 inline void run_campaign(CampaignRun& run, const std::string& campaign, const std::string& args,
                          const std::filesystem::path& config_dir = kSourceConfig) {
-  const std::string cmd = (rac::test::bin_dir() / "rac").string() + " campaign " + campaign +
-                          " --profile rac " + args + " --out " + run.dir.path().string() +
-                          " --config-dir " + config_dir.string() + " 2>&1";
-  FILE* p = ::popen(cmd.c_str(), "r");
-  char buf[4096];
-  while (p != nullptr && std::fgets(buf, sizeof buf, p) != nullptr) run.output += buf;
-  const int status = p != nullptr ? ::pclose(p) : -1;
-  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  const ProgramRun r =
+      run_program("rac", "campaign " + campaign + " --profile rac " + args, Stderr::kMergedIntoOut,
+                  {"--out", run.dir.path().string(), "--config-dir", config_dir.string()});
+  run.output += r.out;
+  run.exit_code = r.exit_code;
   if (std::filesystem::exists(run.dir / "report.json")) {
     run.report = json::parse(read_file(run.dir / "report.json"));
   }
