@@ -13,7 +13,31 @@
 #include <type_traits>
 #include <utility>
 
+#if defined(RAC_TSAN)
+#include <sanitizer/tsan_interface.h>
+#endif
+
 namespace rac::rt {
+
+namespace detail {
+// The queue hands its slots over with std::atomic_thread_fence, which GCC's ThreadSanitizer
+// cannot model: without help it sees every item written by the producer and read by the
+// consumer as a race (suppressed in tests/tsan.supp, but each one costs a report: 191 378 in a
+// minute of the controller's 8 kHz loops, enough to starve the threads under test). In the
+// TSan build the channel tells TSan the order the fences give: the producer releases after an
+// item is in and acquires what the consumer has read before reusing a slot; the consumer
+// acquires before it reads. Compiled only into the TSan build; nothing changes elsewhere.
+inline void tsan_release([[maybe_unused]] void* handover) noexcept {
+#if defined(RAC_TSAN)
+  __tsan_release(handover);
+#endif
+}
+inline void tsan_acquire([[maybe_unused]] void* handover) noexcept {
+#if defined(RAC_TSAN)
+  __tsan_acquire(handover);
+#endif
+}
+}  // namespace detail
 
 template <typename T>
 class SpscChannel {
@@ -29,7 +53,11 @@ class SpscChannel {
   /// Producer thread only. RT safe: never allocates, never blocks.
   /// @return false when full: the item is dropped and counted in drops().
   [[nodiscard]] bool try_push(T item) noexcept {
-    if (queue_.try_enqueue(std::move(item))) return true;
+    detail::tsan_acquire(&consumed_);
+    if (queue_.try_enqueue(std::move(item))) {
+      detail::tsan_release(&produced_);
+      return true;
+    }
     drops_.fetch_add(1, std::memory_order_relaxed);
     return false;
   }
@@ -37,12 +65,19 @@ class SpscChannel {
   /// Consumer thread only. RT safe: never allocates, never blocks.
   [[nodiscard]] std::optional<T> try_pop() noexcept {
     T item;
-    if (queue_.try_dequeue(item)) return item;
+    detail::tsan_acquire(&produced_);
+    if (queue_.try_dequeue(item)) {
+      detail::tsan_release(&consumed_);
+      return item;
+    }
     return std::nullopt;
   }
 
   /// Consumer thread only: the next item without removing it, or nullptr.
-  [[nodiscard]] T* peek() noexcept { return queue_.peek(); }
+  [[nodiscard]] T* peek() noexcept {
+    detail::tsan_acquire(&produced_);
+    return queue_.peek();
+  }
 
   /// Consumer thread only. Approximate when called from the producer.
   [[nodiscard]] std::size_t size_approx() const noexcept { return queue_.size_approx(); }
@@ -56,6 +91,9 @@ class SpscChannel {
   moodycamel::ReaderWriterQueue<T> queue_;
   std::size_t capacity_;
   std::atomic<std::uint64_t> drops_{0};
+  // Addresses only: what the TSan build's hand-over annotations name (detail::tsan_*).
+  char produced_ = 0;
+  char consumed_ = 0;
 };
 
 }  // namespace rac::rt

@@ -6,6 +6,12 @@
 
 namespace rac::cell {
 
+// spdlog builds its registry and default logger on first use. Made here, on the thread that
+// builds the cell, the first line of the drain or NNC worker thread cannot race their
+// construction (ThreadSanitizer cannot see the uninstrumented libspdlog's own guard, and
+// reported the drain thread's first log line against the registry's construction).
+EventLog::EventLog(rt::Clock& clock) : clock_(clock) { (void)spdlog::default_logger_raw(); }
+
 void EventLog::log(const std::string& line) {
   Sink sink;
   {

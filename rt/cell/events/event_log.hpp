@@ -25,7 +25,8 @@ namespace rac::cell {
 class EventLog {
  public:
   using Sink = std::function<void(const std::string&)>;
-  explicit EventLog(rt::Clock& clock) : clock_(clock) {}
+  /// Not RT: makes spdlog's default logger now, before any of the cell's threads logs.
+  explicit EventLog(rt::Clock& clock);
 
   void log(const std::string& line);
   /// Keeps the record (an unset insertion: the one running at its time) and logs its detail.
