@@ -44,6 +44,9 @@ function(rac_add_gtest name)
        "  set_tests_properties(\"\${t}\" PROPERTIES LABELS \"${T_LABELS}\")\n"
        "endforeach()\n")
   set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${labels_file})
+  if("concurrency" IN_LIST T_LABELS)
+    set_property(GLOBAL APPEND PROPERTY RAC_CONCURRENCY_TARGETS ${name})
+  endif()
 endfunction()
 
 add_subdirectory(rt_core)
@@ -55,3 +58,9 @@ endforeach()
 add_subdirectory(report)   # report.json against docs/report.schema.json, strict CSV traces, rac plot
 add_subdirectory(install)  # the Debian package, DESTDIR install, find_package(rac)
 add_subdirectory(product)  # no product target compiles simulator code
+
+# The test programs labelled `concurrency`, one per line: what scripts/test builds in the
+# ThreadSanitizer tree (so a new concurrency suite is run under TSan without a second list).
+get_property(concurrency_targets GLOBAL PROPERTY RAC_CONCURRENCY_TARGETS)
+list(JOIN concurrency_targets "\n" concurrency_lines)
+file(WRITE ${CMAKE_BINARY_DIR}/concurrency-targets.txt "${concurrency_lines}\n")
