@@ -2,7 +2,8 @@
 #   rac_test_pch     GoogleTest, Eigen, nlohmann/json and the standard headers the suites use,
 #                    for every rac_add_gtest target (~3 s of each test unity TU's ~13 s at -O1);
 #   rac_program_pch  CLI11, Eigen and the standard headers, for every program that parses a
-#                    command line with CLI11 (CLI11 alone takes ~8 s to parse).
+#                    command line with CLI11 (1-3 s of each program's TU; most of CLI11's ~8 s
+#                    is the code of its namespace-scope validators, which every TU still compiles).
 # A target reuses its owner's header, so the owner is built with that target's flags: the tests'
 # -O level, the tree's sanitizer options and GoogleTest's definitions for rac_test_pch, the build
 # type's for rac_program_pch. GCC checks each use (-Winvalid-pch, an error under -Werror): a

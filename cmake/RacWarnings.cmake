@@ -25,7 +25,7 @@ if(RAC_SANITIZE STREQUAL "address")
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
                       ${RAC_SANITIZER_NOISE})
   add_link_options(-fsanitize=address,undefined)
-  add_compile_definitions(RAC_SANITIZED=1)
+  add_compile_definitions(RAC_SANITIZED=1 RAC_UBSAN=1)
 elseif(RAC_SANITIZE STREQUAL "thread")
   # GCC cannot instrument atomic_thread_fence; moodycamel's queues use fences and, under GCC,
   # mark those functions no_sanitize("thread") themselves. Keep the warning, not the error.

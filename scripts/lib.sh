@@ -22,22 +22,23 @@ if command -v ninja >/dev/null 2>&1; then RAC_GENERATOR=(-G Ninja); else RAC_GEN
 RAC_UNITY_ARGS=(-DCMAKE_UNITY_BUILD="${RAC_UNITY:-ON}" -DCMAKE_UNITY_BUILD_BATCH_SIZE=8
                 -DRAC_PCH="${RAC_PCH:-ON}")
 
+# configured_otherwise CACHE: the CMakeCache.txt names another generator than ours, or another
+# C++ compiler than CXX (CMake keeps the first compiler it found).
+configured_otherwise() {
+  local cache=$1
+  if ((${#RAC_GENERATOR[@]})) && ! grep -q '^CMAKE_GENERATOR:INTERNAL=Ninja$' "$cache"; then
+    return 0
+  fi
+  ! grep -qx "CMAKE_CXX_COMPILER:[A-Z]*=$(command -v "${CXX:-c++}")" "$cache"
+}
+
 # rac_configure DIR [cmake args...]: configures DIR (log in DIR.configure.log). A folder
-# configured earlier with another generator is configured anew.
-# A folder configured earlier with another C++ compiler (CXX) is configured anew too: CMake
-# keeps the first compiler it found in the cache.
+# configured earlier with another generator or compiler is configured anew.
 rac_configure() {
   local dir=$1 cache
   shift
   cache="$RAC_ROOT/$dir/CMakeCache.txt"
-  if [[ -f $cache ]] && ((${#RAC_GENERATOR[@]})) &&
-    ! grep -q '^CMAKE_GENERATOR:INTERNAL=Ninja$' "$cache"; then
-    rm -rf "${RAC_ROOT:?}/$dir"
-  fi
-  if [[ -f $cache ]] &&
-    ! grep -qx "CMAKE_CXX_COMPILER:[A-Z]*=$(command -v "${CXX:-c++}")" "$cache"; then
-    rm -rf "${RAC_ROOT:?}/$dir"
-  fi
+  if [[ -f $cache ]] && configured_otherwise "$cache"; then rm -rf "${RAC_ROOT:?}/$dir"; fi
   cmake -S "$RAC_ROOT" -B "$RAC_ROOT/$dir" "${RAC_GENERATOR[@]}" "${RAC_LAUNCHER[@]}" \
     "${RAC_UNITY_ARGS[@]}" -DCMAKE_BUILD_TYPE=Release "$@" >"$RAC_ROOT/$dir.configure.log" 2>&1 ||
     { cat "$RAC_ROOT/$dir.configure.log"; return 1; }

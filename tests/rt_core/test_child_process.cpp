@@ -236,7 +236,7 @@ TEST(ChildProcess, AFileThatCannotBeOpenedIsNamedAndLeaksNothing) {
 // With no descriptor left for the pidfd the child cannot be waited for with a deadline: it is
 // killed and reaped before the error, and nothing stays open.
 TEST(ChildProcess, AChildThatCannotBeWatchedIsEndedAndTheErrorSaysWhy) {
-#if defined(RAC_SANITIZED) && !defined(RAC_TSAN)  // the ASan+UBSan tree, under GCC or clang
+#if defined(RAC_UBSAN)
   // The sanitizer build runs UBSan too, and its vptr check needs a free descriptor of its own:
   // with none left it reports the ProcessError being built as "invalid vptr, memory cannot be
   // printed" (seen in the fresh-clone ASan stage). The Release build runs this test.
