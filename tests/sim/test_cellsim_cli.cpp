@@ -91,8 +91,11 @@ TEST(CellsimProbe, AViaPathPressingTheTipIntoItsWallJams) {
   // touches: friction there grows and the next push down cannot slide the peg. The support's
   // compliance centre at the tip, so the push moves the tip itself (with the calibrated cell's
   // centre 150 mm up the peg, the same wrist move leans the peg instead: io/sim/README.md).
+  // The twist stiffness is pinned too (BRIEF's 30 lb·in/deg): at the calibrated cell's 45 the
+  // stiffer support holds the tilt against the wall and the probe ends wedged, not jammed.
   const auto out =
-      run("probe --parts circular-chamferless --compliance-centre 0 --via 0,0,-9,0,1,0 --via "
+      run("probe --parts circular-chamferless --compliance-centre 0 --angular-stiffness 30 "
+          "--via 0,0,-9,0,1,0 --via "
           "-0.3,0,-9,0,1,0 --pose -0.3,0,-9.05,0,1,0" +
           kConfig);
   ASSERT_EQ(out.status, 0) << out.text;

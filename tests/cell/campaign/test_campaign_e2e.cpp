@@ -50,39 +50,39 @@ TEST(CampaignEndToEnd, OneInsertionRunsThroughTheThreeLoopsAndGivesItsKnownResul
   const auto& ins = j["insertions"][0];
   // The table's row.
   EXPECT_EQ(ins["result"], "ok") << ins.dump();
-  EXPECT_EQ(ins["total_motions"], 53) << ins.dump();
-  EXPECT_EQ(ins["alignment_motions"], 1) << ins.dump();
-  EXPECT_EQ(ins["exploration_motions"], 22) << ins.dump();
+  EXPECT_EQ(ins["total_motions"], 57) << ins.dump();
+  EXPECT_EQ(ins["alignment_motions"], 3) << ins.dump();
+  EXPECT_EQ(ins["exploration_motions"], 6) << ins.dump();
   EXPECT_EQ(ins["new_patterns"], 0) << ins.dump();
   EXPECT_EQ(ins["kb_size"], 12) << ins.dump();
   EXPECT_DOUBLE_EQ(ins["depth_mm"].get<double>(), 12.0) << ins.dump();
-  EXPECT_DOUBLE_EQ(ins["insertion_time_s"].get<double>(), 10.847) << ins.dump();
-  EXPECT_NEAR(ins["max_force_lb"].get<double>(), 7.41376543454831, 1e-6) << ins.dump();
-  EXPECT_NEAR(ins["mean_force_lb"].get<double>(), 0.39370757395528183, 1e-6) << ins.dump();
+  EXPECT_DOUBLE_EQ(ins["insertion_time_s"].get<double>(), 11.943) << ins.dump();
+  EXPECT_NEAR(ins["max_force_lb"].get<double>(), 7.682493873402734, 1e-6) << ins.dump();
+  EXPECT_NEAR(ins["mean_force_lb"].get<double>(), 0.3465622392020985, 1e-6) << ins.dump();
   EXPECT_EQ(ins["comment"], "") << ins.dump();
   // The settle distribution (issue #12): one read per motion and the bias read, all ended
   // early by the adaptive settle (rac.toml), at these simulated times.
-  const nlohmann::json settle = {{"reads", 54},     {"adaptive", 54},  {"fixed", 0},
+  const nlohmann::json settle = {{"reads", 58},     {"adaptive", 58},  {"fixed", 0},
                                  {"timeout", 0},    {"shaved", 0},     {"min_ms", 100.0},
-                                 {"p10_ms", 121.0}, {"p50_ms", 150.0}, {"p90_ms", 163.0},
+                                 {"p10_ms", 121.0}, {"p50_ms", 149.0}, {"p90_ms", 198.0},
                                  {"max_ms", 373.0}};
   EXPECT_EQ(ins["settle"], settle) << ins["settle"].dump();
   // The loops' counters on the simulated clock: 28 ms ALTER cycles and the 1 kHz simulated
-  // sampler over the insertion's 10.847 s, no late reply (lock-step charges no turnaround).
-  EXPECT_EQ(j["alter"]["cycles"], 388) << j["alter"].dump();
+  // sampler over the insertion's 11.943 s, no late reply (lock-step charges no turnaround).
+  EXPECT_EQ(j["alter"]["cycles"], 427) << j["alter"].dump();
   EXPECT_EQ(j["alter"]["late"], 0);
   EXPECT_EQ(j["alter"]["repeated"], 0);
   EXPECT_EQ(j["alter"]["aborts"], 0);
   EXPECT_TRUE(j["alter"]["turnaround_us"].is_null());
-  EXPECT_EQ(j["sampler"]["samples"], 10847) << j["sampler"].dump();
+  EXPECT_EQ(j["sampler"]["samples"], 11943) << j["sampler"].dump();
   EXPECT_EQ(j["sampler"]["overruns"], 0);
   EXPECT_TRUE(j["faults"].empty()) << j["faults"].dump();
   // One trace row per confirmed motion, after its header.
   std::ifstream trace(d / "traces" / "insertion-001.csv");
   int rows = 0;
   for (std::string line; std::getline(trace, line);) ++rows;
-  EXPECT_EQ(rows, 1 + 53);
-  EXPECT_NE(r.out.find("insertion 1/1: ok, 53 motions (1 alignment), 0 new patterns"),
+  EXPECT_EQ(rows, 1 + 57);
+  EXPECT_NE(r.out.find("insertion 1/1: ok, 57 motions (3 alignment), 0 new patterns"),
             std::string::npos)
       << r.out;
 }
@@ -100,7 +100,7 @@ TEST(CampaignEndToEnd, TwoRunsOfACampaignGiveTheSameReport) {
   const auto a = without_real_time(report(first));
   const auto b = without_real_time(report(second));
   ASSERT_EQ(a["insertions"].size(), 2u);
-  EXPECT_EQ(a["insertions"][1]["total_motions"], 60) << a["insertions"][1].dump();
+  EXPECT_EQ(a["insertions"][1]["total_motions"], 53) << a["insertions"][1].dump();
   EXPECT_EQ(a["insertions"], b["insertions"]) << nlohmann::json::diff(a, b).dump();
   EXPECT_EQ(a["alter"], b["alter"]);
   EXPECT_EQ(a["sampler"], b["sampler"]);
