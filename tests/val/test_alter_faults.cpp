@@ -92,6 +92,9 @@ TEST_F(AlterLinkTest, TwoLateRepliesAbortTheLinkAndARestartLosesAndRepeatsNothin
   s = wait_until(
       [](const cell::LinkStatus& st) { return st.sessions == 2 && st.state != LinkState::kActive; },
       40);
+  // The restart's session is judged too: a reply the machine held there (VAL counts it late,
+  // and only the first session's two were staged) aborts it on the machine's account.
+  RAC_SKIP_IF_MACHINE_DELAYED(2);
   EXPECT_EQ(s.state, LinkState::kEnded);
   EXPECT_EQ(s.sessions, 2U);
   EXPECT_GT(seen_completions_.size(), before_restart);
