@@ -254,14 +254,22 @@ TEST(CampaignRealClock, ThreeInsertionsOnTheRealClockAllSucceedWithNoSafetyTrip)
   ASSERT_EQ(run.exit_code, 0) << run.output;
   ASSERT_EQ(run.report.at("clock"), "real");
   const auto& alter = run.report.at("alter");
+  const auto sim = simulator_status(run);
+  bool all_ok = true;
+  for (std::size_t i = 0; i < 3; ++i) all_ok = all_ok && run.insertion(i).at("result") == "ok";
+  const bool clean = alter.at("late") == 0 && sim.at("late") == 0 &&
+                     run.count_faults("safety_trip") == 0 && alter.at("aborts") == 0 &&
+                     alter.at("repeated") == 0 && all_ok;
+  // A clean run passes however loaded the machine was. A run that is not clean is judged:
   // VAL's own lateness is not charged; VAL held up, or replies the host sent in time held in
   // the pty's kernel worker (SCHED_OTHER) on a loaded machine, are the machine's: say so
   // rather than fail on its account. A late reply the host measured under SCHED_FIFO is not.
-  if (const std::string why = machine_stalled(run); !why.empty()) {
-    GTEST_SKIP() << "the machine decided this run: " << why << "(host turnaround max "
-                 << alter.at("turnaround_us").at("max") << " us)";
+  if (!clean) {
+    if (const std::string why = machine_stalled(run); !why.empty()) {
+      GTEST_SKIP() << "the machine decided this run: " << why << "(host turnaround max "
+                   << alter.at("turnaround_us").at("max") << " us)";
+    }
   }
-  const auto sim = simulator_status(run);
   EXPECT_EQ(alter.at("late").get<int>(), 0) << run.all_events();
   EXPECT_EQ(sim.at("late"), 0) << run.all_events();
   EXPECT_EQ(run.count_faults("safety_trip"), 0) << run.all_events();
@@ -270,8 +278,9 @@ TEST(CampaignRealClock, ThreeInsertionsOnTheRealClockAllSucceedWithNoSafetyTrip)
   for (std::size_t i = 0; i < 3; ++i) {
     EXPECT_EQ(run.insertion(i).at("result"), "ok") << run.insertion(i).dump();
   }
-  std::printf("simulator lag cycles (not charged): %lld, largest %lld us\n", sim.at("sim_lag"),
-              sim.at("sim_lag_max_us"));
+  std::printf(
+      "simulator lag cycles (not charged): %lld, largest %lld us; VAL's late starts: %lld\n",
+      sim.at("sim_lag"), sim.at("sim_lag_max_us"), sim.at("late_starts"));
 }
 
 TEST(CampaignFaults, AlterSqueezeMakesOneReplyLateAndVALRepeatsIt) {
