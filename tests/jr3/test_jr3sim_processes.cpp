@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <optional>
@@ -69,9 +70,18 @@ class Jr3simLockStep : public ::testing::Test {
   }
   void ticks(int n) { ASSERT_TRUE(lock_->wait_ticks(n)); }
   rac::rt::Clock& clock() { return lock_->clock(); }
+  // One consistent read of filter k. jr3sim may be writing this tick's sample when the test
+  // reads, and on a loaded machine be descheduled in the middle of it: the product's reader then
+  // gives up after its 8 torn attempts, for that sampler cycle. The test waits for the write to
+  // end (bounded), so that a slow writer is not taken for a wrong value.
   Wrench filter(int k) {
-    const auto r = reader_->read_filter(k);
-    EXPECT_TRUE(r.has_value());
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+    std::optional<FilterReading> r = reader_->read_filter(k);
+    while (!r && std::chrono::steady_clock::now() < give_up) {
+      std::this_thread::yield();
+      r = reader_->read_filter(k);
+    }
+    EXPECT_TRUE(r.has_value()) << "no consistent read of filter " << k << " in 5 s";
     return r ? r->wrench : Wrench::Zero();
   }
 
