@@ -60,6 +60,26 @@ std::string AlterLinkTest::machine_delay_beyond(long staged_late) {
   return buf;
 }
 
+std::string AlterLinkTest::abort_held(const cell::LinkEvent& abort, rt::Nanos last_request_at) {
+  if (abort.time - last_request_at <= period()) return "";
+  const rt::Nanos written = valsim_->status_value("abort_written_ns");
+  const rt::Nanos val_took = written - last_request_at;  // VAL's window, plus its own lag
+  const rt::Nanos held = abort.time - written;           // the transport and the host's read
+  const long long stalled = witness_.worst_ns();
+  const bool val_late = val_took > period();
+  const bool machine_held = held > kPromptRead && stalled + kPromptRead >= held;
+  if (!val_late && !machine_held) return "";  // the host's own delay: judged
+  char buf[320];
+  std::snprintf(buf, sizeof buf,
+                "the machine held the abort: VAL wrote it %.1f ms after the host's last request "
+                "(its window is under one period, %.1f ms) and the host read it %.1f ms after "
+                "that write, while a SCHED_OTHER witness thread was kept from a CPU for up to "
+                "%.1f ms (the pty's kernel worker is SCHED_OTHER too)",
+                static_cast<double>(val_took) / 1e6, static_cast<double>(period()) / 1e6,
+                static_cast<double>(held) / 1e6, static_cast<double>(stalled) / 1e6);
+  return buf;
+}
+
 void AlterLinkTest::drain() {
   while (auto e = events_.try_pop()) seen_events_.push_back(*e);
   while (auto c = completions_.try_pop()) seen_completions_.push_back(*c);

@@ -12,6 +12,7 @@
 #include "io/val/sim/valsim_process.hpp"
 #include "io/val/supervisor_terminal.hpp"
 #include "rt/cell/alter/alter_scheduler.hpp"
+#include "tests/support/stall_witness.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace rac::test {
@@ -50,6 +51,13 @@ class AlterLinkTest : public ::testing::Test {
   /// extra one was delayed by the host's descheduling or the pty's delivery on a loaded
   /// machine (both named with their figures).
   [[nodiscard]] std::string machine_delay_beyond(long staged_late);
+  /// "" when the host saw VAL's abort within one period of its last request, or saw it late
+  /// on its own account; else who held it, with the figures: VAL's own thread (it wrote the
+  /// abort more than a period after that request), or the machine (the host read it more than
+  /// kPromptRead after VAL's write while the stall witness, like the pty's SCHED_OTHER kernel
+  /// worker, was kept from a CPU for about as long).
+  [[nodiscard]] std::string abort_held(const cell::LinkEvent& abort, rt::Nanos last_request_at);
+  static constexpr rt::Nanos kPromptRead = rt::kNanosPerMilli;
 
   [[nodiscard]] rt::Nanos period() const { return config_.timing.period; }
 
@@ -59,6 +67,7 @@ class AlterLinkTest : public ::testing::Test {
   rt::SpscChannel<cell::MotionCompletion> completions_{512};
   rt::SpscChannel<cell::LinkEvent> events_{4096};
   rt::Mailbox<cell::LinkStatus> status_;
+  StallWitness witness_;
   std::unique_ptr<val::ValsimProcess> valsim_;
   std::optional<val::SerialLine> alter_;
   std::optional<val::SupervisorTerminal> terminal_;
@@ -85,6 +94,14 @@ cell::LinkStatus AlterLinkTest::wait_until(Pred done, int max_periods) {
     if (const std::string why = machine_delay_beyond(staged_late); !why.empty()) { \
       GTEST_SKIP() << why;                                                         \
     }                                                                              \
+  } while (false)
+
+// Skips (with the reason) an abort-timing check whose outcome the machine decided.
+#define RAC_SKIP_IF_ABORT_HELD(abort, last_request_at)                              \
+  do {                                                                              \
+    if (const std::string why = abort_held(abort, last_request_at); !why.empty()) { \
+      GTEST_SKIP() << why;                                                          \
+    }                                                                               \
   } while (false)
 
 }  // namespace rac::test

@@ -474,6 +474,7 @@ CycleResult ValSimulator::end_session(std::optional<AbortCode> abort) {
   missed_since_ = -1;  // a reply still owed belongs to this session
   if (abort) {
     send_message(Abort{*abort, seq_, last_applied_});
+    stats_.abort_written = rt::real_clock().now();
     ++stats_.aborts;
     stats_.last_abort = abort;
     return CycleResult::kAborted;
@@ -492,7 +493,7 @@ std::string ValSimulator::status_line() const {
       "applied=%llu late=%llu aborts=%llu noalters=%llu stale=%llu bad_messages=%llu "
       "rx_frames=%llu rx_garbage=%llu rx_bad_check=%llu rx_bad_escape=%llu "
       "rx_oversize=%llu rx_truncated=%llu late_starts=%llu sim_lag=%llu sim_lag_max_us=%lld "
-      "late_delay_max_us=%lld last_abort=%d",
+      "late_delay_max_us=%lld last_abort=%d abort_written_ns=%lld",
       active_ ? "alter" : "idle", static_cast<unsigned long long>(cycle_),
       static_cast<unsigned long long>(stats_.sessions),
       static_cast<unsigned long long>(stats_.cycles),
@@ -510,7 +511,8 @@ std::string ValSimulator::status_line() const {
       static_cast<unsigned long long>(stats_.sim_lag),
       static_cast<long long>(stats_.sim_lag_max / 1000),
       static_cast<long long>(stats_.late_delay_max / 1000),
-      stats_.last_abort ? static_cast<int>(*stats_.last_abort) : 0);
+      stats_.last_abort ? static_cast<int>(*stats_.last_abort) : 0,
+      static_cast<long long>(stats_.abort_written));
   return buf;
 }
 

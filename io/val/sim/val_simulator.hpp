@@ -89,6 +89,8 @@ struct ValStats {
                                  // the host's turnaround plus the transport's delivery
   FrameStats rx;                 // the decoder of host -> VAL bytes
   std::optional<AbortCode> last_abort;
+  rt::Nanos abort_written = 0;  // real clock when the last abort's last byte was written [ns]:
+                                // the host's reading of it, less this, is the transport's hold
 };
 
 /// Timing of the last cycle, relative to its start t0 [ns] (-1: did not happen).
