@@ -6,6 +6,7 @@ namespace {
 void read_support(config::TomlReader r, SupportStiffness& s) {
   r.number("linear_lb_per_mm", s.linear_lb_per_mm, 0.1, 1000.0);
   r.number("angular_lbin_per_deg", s.angular_lbin_per_deg, 0.1, 10000.0);
+  r.number("bending_lbin_per_deg", s.bending_lbin_per_deg, 0.1, 10000.0);
   r.number("compliance_centre_mm", s.compliance_centre_mm, 0.0, 500.0);
   r.reject_unknown_keys();
 }

@@ -2,8 +2,9 @@
 // The simulated cell's physics settings: config/cell/cell.toml (optional; every key optional,
 // the defaults below are BRIEF's). Unknown keys, wrong types and bad values are errors naming
 // the file and the key.
-//   [support] linear_lb_per_mm (15), angular_lbin_per_deg (30), compliance_centre_mm (0: at
-//             the tip; the height above it where the linear spring acts)
+//   [support] linear_lb_per_mm (15), angular_lbin_per_deg (30: twist about Z, and bending
+//             unless bending_lbin_per_deg is given: about the wrist's X/Y), compliance_centre_mm
+//             (0: at the tip; the height above it where the linear spring acts)
 //   [arm]     errors (true), systematic_leak (false), leak_sign (1), backlash_mm (0.05),
 //   backlash_deg (0.02),
 //             repeatability_mm (0.2: 3 sigma of a PLACE/HOME), stretch (0.6: 0 folded, 1 at

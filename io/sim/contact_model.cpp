@@ -136,6 +136,9 @@ ContactModel::ContactModel(const PartsConfig& parts, const SupportStiffness& sup
       numerics_(numerics),
       k_lin_(support.linear_lb_per_mm),
       k_ang_(support.angular_lbin_per_deg * kMmPerInch / kRadPerDeg),
+      k_bend_((support.bending_lbin_per_deg > 0.0 ? support.bending_lbin_per_deg
+                                                  : support.angular_lbin_per_deg) *
+              kMmPerInch / kRadPerDeg),
       centre_mm_(support.compliance_centre_mm),
       mu_(parts.friction) {
   std::vector<Eigen::Vector2d> outline;
@@ -386,9 +389,11 @@ bool ContactModel::newton(const Vec3& p_cmd, const Mat3& r_cmd) noexcept {
     const Vec3 a = r_ * Vec3(0.0, 0.0, centre_mm_);
     const Vec3 a_cmd = r_cmd * Vec3(0.0, 0.0, centre_mm_);
     const Vec3 f_support = k_lin_ * ((p_cmd + a_cmd) - (p_ + a));
+    // The angular spring in the wrist's frame: bending about its X/Y, twist about its Z.
+    const Mat3 k_rot = r_cmd * Vec3(k_bend_, k_bend_, k_ang_).asDiagonal() * r_cmd.transpose();
     Vec6 residual = ev.wrench;
     residual.head<3>() += f_support;
-    residual.tail<3>() += k_ang_ * rotation_vector(r_cmd * r_.transpose()) + a.cross(f_support);
+    residual.tail<3>() += k_rot * rotation_vector(r_cmd * r_.transpose()) + a.cross(f_support);
     if (residual.head<3>().norm() < numerics_.force_tolerance_lb &&
         residual.tail<3>().norm() < numerics_.moment_tolerance_lbmm) {
       return true;
@@ -398,7 +403,7 @@ bool ContactModel::newton(const Vec3& p_cmd, const Mat3& r_cmd) noexcept {
     h.topLeftCorner<3, 3>() += k_lin_ * Mat3::Identity();
     h.topRightCorner<3, 3>() -= k_lin_ * ax;
     h.bottomLeftCorner<3, 3>() += k_lin_ * ax;
-    h.bottomRightCorner<3, 3>() += k_ang_ * Mat3::Identity() - k_lin_ * ax * ax;
+    h.bottomRightCorner<3, 3>() += k_rot - k_lin_ * ax * ax;
     Vec6 dq = h.partialPivLu().solve(residual);
     const double scale =
         std::max({1.0, dq.head<3>().norm() / max_step_mm, dq.tail<3>().norm() / max_step_rad});

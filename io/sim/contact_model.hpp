@@ -55,11 +55,14 @@ namespace rac::sim {
 /// The support's stiffness (arm, gripper and sensor in series), BRIEF's defaults.
 struct SupportStiffness {
   double linear_lb_per_mm = 15.0;
-  double angular_lbin_per_deg = 30.0;
+  double angular_lbin_per_deg = 30.0;  ///< twist about the peg's axis (and bending, unless set)
   /// Height of the compliance centre above the tip along the peg's axis [mm]: where the
   /// linear spring acts. 0 = at the tip (Whitney's remote centre); a real arm + gripper +
   /// sensor in series has it higher, so a tilt of the peg also strains the linear spring.
   double compliance_centre_mm = 0.0;
+  /// Bending about the wrist's X and Y axes [lb·in/deg]; 0 = angular_lbin_per_deg. A wrist's
+  /// twist is joint 6 alone, its bending joints 4-5 and the links behind them: they differ.
+  double bending_lbin_per_deg = 0.0;
 };
 
 /// Numerical choices of the contact solver. The defaults keep the geometry error near 1 µm.
@@ -185,7 +188,8 @@ class ContactModel {
   Section hole_;
   ContactNumerics numerics_;
   double k_lin_;      // [lb/mm]
-  double k_ang_;      // [lb·mm/rad]
+  double k_ang_;      // twist [lb·mm/rad]
+  double k_bend_;     // bending about the wrist's X/Y [lb·mm/rad]
   double centre_mm_;  // compliance centre above the tip [mm]
   double mu_;
 

@@ -246,6 +246,32 @@ TEST(ContactAnalytic, ThePegTiltsByTheMomentAboutTheComplianceCentre) {
   }
 }
 
+// The wrist bends (about its X/Y) and twists (about its Z) on separate springs: the chamfer's
+// tilt follows the bending stiffness alone, a square peg's untwist the twist stiffness alone,
+// whatever the other is (k_rot = R diag(k_bend, k_bend, k_twist) R^T in the wrist's frame).
+TEST(ContactAnalytic, BendingAndTwistAreSeparateSprings) {
+  const double h = 100.0;
+  for (const double k_bend : {30.0, 90.0}) {
+    ContactModel m(parts_for("circular-chamfered"), SupportStiffness{15.0, 30.0, h, k_bend});
+    const auto r = descend(m, pose(0.6, 0, 1.0), pose(0.6, 0, -3.6), 46);
+    ASSERT_EQ(r.state, ContactState::kChamfer) << k_bend;
+    const Eigen::Vector3d f = r.wrench_world.force_lb;
+    const Eigen::Vector3d mc = r.wrench_world.moment_lbin * kMmPerInch;
+    const double theta_deg = (mc - Eigen::Vector3d(0, 0, h).cross(f)).y() /
+                             (k_bend * kMmPerInch / kRadPerDeg) / kRadPerDeg;
+    EXPECT_NEAR(r.actual.ry_deg, theta_deg, 0.03 * std::abs(theta_deg) + 1e-3) << k_bend;
+  }
+  for (const double k_bend : {45.0, 300.0}) {
+    const double k_twist = 30.0;
+    ContactModel m(parts_for("square-chamfered"), SupportStiffness{15.0, k_twist, 0.0, k_bend});
+    const auto r = descend(m, pose(0, 0, 1.0, 0, 0, 3.0), pose(0, 0, -3.6, 0, 0, 3.0), 46);
+    ASSERT_EQ(r.state, ContactState::kChamfer) << k_bend;
+    const double untwist_deg = 3.0 - r.actual.rz_deg;
+    EXPECT_NEAR(untwist_deg, -r.wrench.mz() / k_twist, 0.02 * std::abs(untwist_deg) + 1e-3)
+        << k_bend;
+  }
+}
+
 // A square peg offset along the diagonal lands its bottom edges on both faces of the mitred
 // chamfer at once, its corner in the crease between them. The configuration is symmetric about
 // the diagonal, so the wrench must be too (fx = fy, mz = 0), and pressing further loads it
