@@ -58,7 +58,7 @@ CellConfig load_cell_config(const std::filesystem::path& config_dir) {
   config::TomlReader teach = file.table("teach");
   // Below the 15 lb force limit: a taught press must not trip it.
   teach.number("force_bound_lb", c.teach.force_bound_lb, 0.5, 14.5);
-  teach.number("tilt_deg", c.teach.tilt_deg, 0.5, 45.0);
+  teach.number("tilt_deg", c.teach.tilt_deg, 0.5, 90.0);
   teach.reject_unknown_keys();
   file.reject_unknown_keys();
   return c;

@@ -82,9 +82,12 @@ std::vector<TeachCase> cases(const PartsConfig& parts, const TeachConfig& o, boo
                {"tilted -Rx in free space", {0, 0, 0, -1, 0, 0}, 3},
                {"tilted +Ry in free space", {0, 0, 0, 0, 1, 0}, 4},
                {"tilted -Ry in free space", {0, 0, 0, 0, -1, 0}, 4}};
+  // High enough above the block (30 mm) that no tilt up to 90 deg brings the peg's edge down to
+  // it: the pattern is the load's weight alone, whatever the tilt.
+  const Pose6 free{30, 0, 30};
   for (const auto& t : tilts) {
-    const Pose6 tilted = add(Pose6{30, 0, 8}, t.tilt, o.tilt_deg);
-    c.push_back({t.name, false, {30, 0, 8}, tilted, none, t.k, 0.0, false, true});
+    const Pose6 tilted = add(free, t.tilt, o.tilt_deg);
+    c.push_back({t.name, false, free, tilted, none, t.k, 0.0, false, true});
   }
   c.push_back({"square twisted +Rz in its hole",
                true,
