@@ -58,6 +58,7 @@ endforeach()
 add_subdirectory(report)   # report.json against docs/report.schema.json, strict CSV traces, rac plot
 add_subdirectory(install)  # the Debian package, DESTDIR install, find_package(rac)
 add_subdirectory(product)  # no product target compiles simulator code
+add_subdirectory(scripts)  # the project's scripts as a user runs them (scripts/ablate)
 
 # The test programs labelled `concurrency`, one per line: what scripts/test builds in the
 # ThreadSanitizer tree (so a new concurrency suite is run under TSan without a second list).
