@@ -383,14 +383,14 @@ bool ContactModel::newton(const Vec3& p_cmd, const Mat3& r_cmd) noexcept {
   Evaluation ev;
   const double max_step_mm = 2.0 * numerics_.substep_mm;
   const double max_step_rad = 2.0 * numerics_.substep_deg * kRadPerDeg;
+  // The angular spring in the wrist's frame: bending about its X/Y, twist about its Z.
+  const Mat3 k_rot = r_cmd * Vec3(k_bend_, k_bend_, k_ang_).asDiagonal() * r_cmd.transpose();
+  const Vec3 a_cmd = r_cmd * Vec3(0.0, 0.0, centre_mm_);  // where the support holds the centre
   for (int it = 0; it < numerics_.max_newton_iterations; ++it) {
     evaluate(p_, r_, ev, false);
     // The support: its linear spring acts at the compliance centre a up the peg's axis.
     const Vec3 a = r_ * Vec3(0.0, 0.0, centre_mm_);
-    const Vec3 a_cmd = r_cmd * Vec3(0.0, 0.0, centre_mm_);
     const Vec3 f_support = k_lin_ * ((p_cmd + a_cmd) - (p_ + a));
-    // The angular spring in the wrist's frame: bending about its X/Y, twist about its Z.
-    const Mat3 k_rot = r_cmd * Vec3(k_bend_, k_bend_, k_ang_).asDiagonal() * r_cmd.transpose();
     Vec6 residual = ev.wrench;
     residual.head<3>() += f_support;
     residual.tail<3>() += k_rot * rotation_vector(r_cmd * r_.transpose()) + a.cross(f_support);
