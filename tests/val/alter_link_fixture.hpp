@@ -89,19 +89,19 @@ cell::LinkStatus AlterLinkTest::wait_until(Pred done, int max_periods) {
 }
 
 // Skips (with the reason) a real-deadline test whose outcome the machine decided, not the code.
-#define RAC_SKIP_IF_MACHINE_DELAYED(staged_late)                                   \
-  do {                                                                             \
-    if (const std::string why = machine_delay_beyond(staged_late); !why.empty()) { \
-      GTEST_SKIP() << why;                                                         \
-    }                                                                              \
-  } while (false)
+#define RAC_SKIP_IF_MACHINE_DELAYED(staged_late) \
+  RAC_SKIP_WITH_REASON(machine_delay_beyond(staged_late))
 
 // Skips (with the reason) an abort-timing check whose outcome the machine decided.
-#define RAC_SKIP_IF_ABORT_HELD(abort, last_request_at)                              \
-  do {                                                                              \
-    if (const std::string why = abort_held(abort, last_request_at); !why.empty()) { \
-      GTEST_SKIP() << why;                                                          \
-    }                                                                               \
+#define RAC_SKIP_IF_ABORT_HELD(abort, last_request_at) \
+  RAC_SKIP_WITH_REASON(abort_held(abort, last_request_at))
+
+// Skips with `reason` when it is not empty (the judges above return "" for "judge the code").
+#define RAC_SKIP_WITH_REASON(reason)                      \
+  do {                                                    \
+    if (const std::string why = (reason); !why.empty()) { \
+      GTEST_SKIP() << why;                                \
+    }                                                     \
   } while (false)
 
 }  // namespace rac::test
