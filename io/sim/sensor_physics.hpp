@@ -83,7 +83,9 @@ class SensorPhysics {
   /// The gravity part for the current orientation.
   [[nodiscard]] const Wrench6& gravity() const noexcept { return gravity_; }
   /// Simulated time since construction [s].
-  [[nodiscard]] double time_s() const noexcept { return samples_ / config_.sample_rate_hz; }
+  [[nodiscard]] double time_s() const noexcept {
+    return static_cast<double>(samples_) / config_.sample_rate_hz;
+  }
   [[nodiscard]] const SensorPhysicsConfig& config() const noexcept { return config_; }
   /// The first peak of an impulse response relative to v0 / omega_d (used to scale impacts).
   [[nodiscard]] double impulse_peak_factor() const noexcept { return peak_factor_; }

@@ -60,22 +60,23 @@ std::string AlterLinkTest::machine_delay_beyond(long staged_late) {
   return buf;
 }
 
-std::string AlterLinkTest::abort_held(const cell::LinkEvent& abort, rt::Nanos last_request_at) {
-  if (abort.time - last_request_at <= period()) return "";
-  const rt::Nanos written = valsim_->status_value("abort_written_ns");
+std::string AlterLinkTest::delivery_held(const cell::LinkEvent& seen, rt::Nanos last_request_at,
+                                         const char* written_key, const char* what) {
+  if (seen.time - last_request_at <= period()) return "";
+  const rt::Nanos written = valsim_->status_value(written_key);
   const rt::Nanos val_took = written - last_request_at;  // VAL's window, plus its own lag
-  const rt::Nanos held = abort.time - written;           // the transport and the host's read
+  const rt::Nanos held = seen.time - written;            // the transport and the host's read
   const long long stalled = witness_.worst_ns();
   const bool val_late = val_took > period();
   const bool machine_held = held > kPromptRead && stalled + kPromptRead >= held;
   if (!val_late && !machine_held) return "";  // the host's own delay: judged
-  char buf[320];
+  char buf[360];
   std::snprintf(buf, sizeof buf,
-                "the machine held the abort: VAL wrote it %.1f ms after the host's last request "
-                "(its window is under one period, %.1f ms) and the host read it %.1f ms after "
-                "that write, while a SCHED_OTHER witness thread was kept from a CPU for up to "
+                "the machine held the %s: VAL sent it %.1f ms after the host's last request "
+                "(its window is under one period, %.1f ms) and the host saw it %.1f ms after "
+                "that, while a SCHED_OTHER witness thread was kept from a CPU for up to "
                 "%.1f ms (the pty's kernel worker is SCHED_OTHER too)",
-                static_cast<double>(val_took) / 1e6, static_cast<double>(period()) / 1e6,
+                what, static_cast<double>(val_took) / 1e6, static_cast<double>(period()) / 1e6,
                 static_cast<double>(held) / 1e6, static_cast<double>(stalled) / 1e6);
   return buf;
 }

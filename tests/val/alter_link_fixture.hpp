@@ -51,12 +51,14 @@ class AlterLinkTest : public ::testing::Test {
   /// extra one was delayed by the host's descheduling or the pty's delivery on a loaded
   /// machine (both named with their figures).
   [[nodiscard]] std::string machine_delay_beyond(long staged_late);
-  /// "" when the host saw VAL's abort within one period of its last request, or saw it late
-  /// on its own account; else who held it, with the figures: VAL's own thread (it wrote the
-  /// abort more than a period after that request), or the machine (the host read it more than
-  /// kPromptRead after VAL's write while the stall witness, like the pty's SCHED_OTHER kernel
-  /// worker, was kept from a CPU for about as long).
-  [[nodiscard]] std::string abort_held(const cell::LinkEvent& abort, rt::Nanos last_request_at);
+  /// "" when the host saw what VAL sent last (an abort, a hang-up) within one period of its
+  /// last request, or saw it late on its own account; else who held it, with the figures:
+  /// VAL's own thread (it wrote it more than a period after that request), or the machine
+  /// (the host read it more than kPromptRead after VAL's write while the stall witness, like
+  /// the pty's SCHED_OTHER kernel worker, was kept from a CPU for about as long).
+  /// `written_key` is valsim's status key for when VAL wrote it (real clock, ns).
+  [[nodiscard]] std::string delivery_held(const cell::LinkEvent& seen, rt::Nanos last_request_at,
+                                          const char* written_key, const char* what);
   static constexpr rt::Nanos kPromptRead = rt::kNanosPerMilli;
 
   [[nodiscard]] rt::Nanos period() const { return config_.timing.period; }
@@ -92,9 +94,9 @@ cell::LinkStatus AlterLinkTest::wait_until(Pred done, int max_periods) {
 #define RAC_SKIP_IF_MACHINE_DELAYED(staged_late) \
   RAC_SKIP_WITH_REASON(machine_delay_beyond(staged_late))
 
-// Skips (with the reason) an abort-timing check whose outcome the machine decided.
-#define RAC_SKIP_IF_ABORT_HELD(abort, last_request_at) \
-  RAC_SKIP_WITH_REASON(abort_held(abort, last_request_at))
+// Skips (with the reason) a line-break timing check whose outcome the machine decided.
+#define RAC_SKIP_IF_HANGUP_HELD(broken, last_request_at) \
+  RAC_SKIP_WITH_REASON(delivery_held(broken, last_request_at, "line_closed_ns", "hang-up"))
 
 // Skips with `reason` when it is not empty (the judges above return "" for "judge the code").
 #define RAC_SKIP_WITH_REASON(reason)                      \

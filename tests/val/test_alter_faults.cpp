@@ -80,8 +80,12 @@ TEST_F(AlterLinkTest, TwoLateRepliesAbortTheLinkAndARestartLosesAndRepeatsNothin
   EXPECT_TRUE(s.safe_state);
   const auto abort = event(LinkEventKind::kAbort);
   ASSERT_TRUE(abort.has_value());
-  RAC_SKIP_IF_ABORT_HELD(*abort, s.last_request_at);
-  EXPECT_LE(abort->time - s.last_request_at, period()) << "the abort was seen within one period";
+  // Judged now (the restart below rewrites valsim's figures); a held abort skips at the end.
+  const std::string abort_held =
+      delivery_held(*abort, s.last_request_at, "abort_written_ns", "abort");
+  if (abort_held.empty()) {
+    EXPECT_LE(abort->time - s.last_request_at, period()) << "the abort was seen within one period";
+  }
   EXPECT_NE(cell::describe(*abort).find("reply timeout"), std::string::npos)
       << cell::describe(*abort);
   EXPECT_EQ(valsim_->status_value("aborts"), 1);
@@ -100,6 +104,7 @@ TEST_F(AlterLinkTest, TwoLateRepliesAbortTheLinkAndARestartLosesAndRepeatsNothin
   EXPECT_EQ(s.sessions, 2U);
   EXPECT_GT(seen_completions_.size(), before_restart);
   expect_consistent_motion_history();
+  RAC_SKIP_WITH_REASON(abort_held);  // every other check ran; only the abort's timing did not
 }
 
 // The first late reply is written after VAL's reply window closed but while VAL is still
@@ -192,13 +197,14 @@ TEST_F(AlterLinkTest, ALineBreakIsDetectedWithinOnePeriodWithAClearError) {
   EXPECT_TRUE(s.safe_state);
   const auto broken = event(LinkEventKind::kLineBroken);
   ASSERT_TRUE(broken.has_value());
-  EXPECT_LE(broken->time - s.last_request_at, period());
   EXPECT_NE(cell::describe(*broken).find("line broken"), std::string::npos)
       << cell::describe(*broken);
   ASSERT_EQ(seen_completions_.size(), 9U);  // 1..8 confirmed; 9 sent, its fate unknown
   EXPECT_EQ(seen_completions_[7].outcome, cell::CompletionOutcome::kApplied);
   EXPECT_EQ(seen_completions_[8].outcome, cell::CompletionOutcome::kUnconfirmed);
   EXPECT_EQ(seen_completions_[8].command_seq, 9U);
+  RAC_SKIP_IF_HANGUP_HELD(*broken, s.last_request_at);  // last: it ends the test when it skips
+  EXPECT_LE(broken->time - s.last_request_at, period()) << "the break was seen within one period";
 }
 
 TEST_F(AlterLinkTest, ASilentValIsDetectedWithinTwoPeriods) {

@@ -412,6 +412,7 @@ CycleResult ValSimulator::run_cycle() {
   next_t0_ = t0 + config_.alter.period;
   if (faults_.find(FaultKind::kBreak, cycle_) != nullptr) {
     alter_.close();
+    stats_.line_closed = rt::real_clock().now();
     active_ = false;
     return CycleResult::kLineBroken;
   }
@@ -493,7 +494,7 @@ std::string ValSimulator::status_line() const {
       "applied=%llu late=%llu aborts=%llu noalters=%llu stale=%llu bad_messages=%llu "
       "rx_frames=%llu rx_garbage=%llu rx_bad_check=%llu rx_bad_escape=%llu "
       "rx_oversize=%llu rx_truncated=%llu late_starts=%llu sim_lag=%llu sim_lag_max_us=%lld "
-      "late_delay_max_us=%lld last_abort=%d abort_written_ns=%lld",
+      "late_delay_max_us=%lld last_abort=%d abort_written_ns=%lld line_closed_ns=%lld",
       active_ ? "alter" : "idle", static_cast<unsigned long long>(cycle_),
       static_cast<unsigned long long>(stats_.sessions),
       static_cast<unsigned long long>(stats_.cycles),
@@ -512,7 +513,7 @@ std::string ValSimulator::status_line() const {
       static_cast<long long>(stats_.sim_lag_max / 1000),
       static_cast<long long>(stats_.late_delay_max / 1000),
       stats_.last_abort ? static_cast<int>(*stats_.last_abort) : 0,
-      static_cast<long long>(stats_.abort_written));
+      static_cast<long long>(stats_.abort_written), static_cast<long long>(stats_.line_closed));
   return buf;
 }
 

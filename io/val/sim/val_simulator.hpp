@@ -91,6 +91,8 @@ struct ValStats {
   std::optional<AbortCode> last_abort;
   rt::Nanos abort_written = 0;  // real clock when the last abort's last byte was written [ns]:
                                 // the host's reading of it, less this, is the transport's hold
+  rt::Nanos line_closed = 0;    // real clock when a break@N closed the ALTER line [ns]: the
+                                // host's seeing the hang-up, less this, is the transport's hold
 };
 
 /// Timing of the last cycle, relative to its start t0 [ns] (-1: did not happen).
