@@ -1,5 +1,10 @@
 #include "io/sim/cell_config.hpp"
 
+#include <algorithm>
+#include <array>
+#include <string>
+#include <string_view>
+
 namespace rac::sim {
 namespace {
 
@@ -11,10 +16,37 @@ void read_support(config::TomlReader r, SupportStiffness& s) {
   r.reject_unknown_keys();
 }
 
+// "z" or "x, z" or "" (none): the axes whose leak is linear in the step.
+std::array<bool, 6> parse_leak_axes(const config::TomlReader& r, const std::string& text) {
+  static constexpr std::array<std::string_view, 6> kNames{"x", "y", "z", "rx", "ry", "rz"};
+  std::array<bool, 6> axes{};
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t comma = std::min(text.find(',', start), text.size());
+    std::string name = text.substr(start, comma - start);
+    std::erase(name, ' ');
+    start = comma + 1;
+    if (name.empty() && text.find_first_not_of(' ') == std::string::npos) break;
+    const auto* it = std::find(kNames.begin(), kNames.end(), name);
+    if (it == kNames.end()) {
+      std::string why = r.file().string();
+      why.append(": ").append(r.prefix()).append("kinematic_leak_axes: '").append(name);
+      why.append("' in \"").append(text).append(
+          "\" is not an axis (x, y, z, rx, ry, rz; comma separated)");
+      throw config::ConfigError(why);
+    }
+    axes[static_cast<std::size_t>(it - kNames.begin())] = true;
+  }
+  return axes;
+}
+
 void read_arm(config::TomlReader r, CellConfig& c) {
   r.boolean("errors", c.arm.errors_enabled);
   r.boolean("systematic_leak", c.arm.systematic_leak);
   r.number("leak_sign", c.arm.leak_sign, -1.0, 1.0);
+  std::string kinematic;
+  r.text("kinematic_leak_axes", kinematic);
+  c.arm.kinematic_leak = parse_leak_axes(r, kinematic);
   r.number("backlash_mm", c.arm.backlash_mm, 0.0, 1.0);
   r.number("backlash_deg", c.arm.backlash_deg, 0.0, 1.0);
   r.number("repeatability_mm", c.repeatability_mm, 0.0, 5.0);

@@ -5,8 +5,9 @@
 //   [support] linear_lb_per_mm (15), angular_lbin_per_deg (30: twist about Z, and bending
 //             unless bending_lbin_per_deg is given: about the wrist's X/Y), compliance_centre_mm
 //             (0: at the tip; the height above it where the linear spring acts)
-//   [arm]     errors (true), systematic_leak (false), leak_sign (1), backlash_mm (0.05),
-//   backlash_deg (0.02),
+//   [arm]     errors (true), systematic_leak (false), leak_sign (1), kinematic_leak_axes ("":
+//             the commanded axes, e.g. "z" or "x, z", whose leak is linear in the step),
+//             backlash_mm (0.05), backlash_deg (0.02),
 //             repeatability_mm (0.2: 3 sigma of a PLACE/HOME), stretch (0.6: 0 folded, 1 at
 //             full reach, for the sensor's chatter noise)
 //   [sensor]  natural_hz (10), damping (0.22), move_kick_lb_per_mm (0.5), impact_min_lb (10),

@@ -29,7 +29,12 @@ PumaMotion::Vector6 PumaMotion::execute(const Vector6& commanded) noexcept {
     out[k] += direction * size;
     if (e.leak_axis >= 0) {
       const double u = uniform_(rng_);
-      const double share = config_.systematic_leak ? config_.leak_sign * u : 2.0 * u - 1.0;
+      double share = 2.0 * u - 1.0;
+      if (config_.kinematic_leak[k]) {
+        share = config_.leak_sign * direction * u;
+      } else if (config_.systematic_leak) {
+        share = config_.leak_sign * u;
+      }
       out[e.leak_axis] += share * e.leak_ratio * size;
     }
   }

@@ -10,7 +10,9 @@
 //    the step's number (mm/mm, mm/deg, deg/deg); the leak of one step is drawn uniformly in
 //    [-worst, +worst] (default: the worst of 10 such steps is ~0.9 worst, as measured; over an
 //    insertion the leaks add like a random walk), or, with systematic_leak, in [0, worst] with
-//    leak_sign (a kinematic error that drifts the same way every step: much harder);
+//    leak_sign (a kinematic error that drifts the same way every step: much harder), or, for
+//    the axes in kinematic_leak, in [0, worst] * leak_sign * the step's sign: an error linear
+//    in the command, as a misaligned axis gives (Z- drifts one way, Z+ back the other);
 //  - backlash: when an axis reverses, the first `backlash` of motion is lost in the gears.
 // The encoders do not see these errors (the joint servo settles where its model says; the
 // errors are in gearing, backlash and the kinematic model): VAL reports the commanded path.
@@ -44,9 +46,12 @@ struct PumaErrorConfig {
   }};
   bool systematic_leak = false;  ///< leaks in [0, worst] * leak_sign, not [-worst, worst]
   double leak_sign = 1.0;        ///< sign of every leak when systematic (+1 or -1)
-  double backlash_mm = 0.05;     ///< lost at a reversal of a linear axis
-  double backlash_deg = 0.02;    ///< lost at a reversal of a rotation axis
-  bool errors_enabled = true;    ///< false: the arm moves exactly as commanded
+  /// Per commanded axis (x y z rx ry rz): its leak is linear in the step (reverses with it),
+  /// in [0, worst] * leak_sign * sign(step), whatever systematic_leak says for the others.
+  std::array<bool, 6> kinematic_leak{};
+  double backlash_mm = 0.05;   ///< lost at a reversal of a linear axis
+  double backlash_deg = 0.02;  ///< lost at a reversal of a rotation axis
+  bool errors_enabled = true;  ///< false: the arm moves exactly as commanded
 };
 
 class PumaMotion {

@@ -55,6 +55,32 @@ TEST(PumaMotion, ASystematicLeakDriftsOneWay) {
   EXPECT_NEAR(x, -100 * 0.5 * 0.16 * 0.415, 0.15 * 100 * 0.5 * 0.16 * 0.415);
 }
 
+// A kinematic leak is linear in the command: Z- drifts one way, Z+ takes it back, and an axis
+// not listed keeps its zero-mean leak.
+TEST(PumaMotion, AKinematicLeakReversesWithTheStep) {
+  PumaErrorConfig config;
+  config.leak_sign = 1.0;
+  config.kinematic_leak[2] = true;  // Z's leak into X
+  PumaMotion arm(config, 11);
+  double down = 0.0, up = 0.0, y_leak = 0.0;
+  for (int i = 0; i < 100; ++i) {
+    const double d = arm.execute({0, 0, -0.4, 0, 0, 0})[0];
+    EXPECT_LE(d, 0.0);
+    down += d;
+  }
+  for (int i = 0; i < 100; ++i) {
+    const double u = arm.execute({0, 0, 0.4, 0, 0, 0})[0];
+    EXPECT_GE(u, 0.0);
+    up += u;
+  }
+  for (int i = 0; i < 200; ++i) y_leak += arm.execute({0, 0.4, 0, 0, 0, 0})[2];
+  const double expected = 100 * 0.5 * 0.16 * 0.415;
+  EXPECT_NEAR(down, -expected, 0.15 * expected);
+  EXPECT_NEAR(up, expected, 0.15 * expected);
+  // Y is not kinematic here: its leak into Z averages out (worst 0.64 x 0.376 per step).
+  EXPECT_NEAR(y_leak / 200, 0.0, 0.1 * 0.64 * 0.376);
+}
+
 TEST(PumaMotion, AReversalLosesTheBacklash) {
   PumaErrorConfig config;
   config.axes[0].spread = 0.0;

@@ -3,6 +3,7 @@
 // the file, the dotted key, what was expected and the value found.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cstdio>
 #include <string>
 
@@ -80,11 +81,21 @@ TEST(SimConfigFiles, WrongTypesInCellTomlAreRefusedNamingFileKeyTypeAndValue) {
       {"[teach]\nforce_bound_lb = 20\n", "teach.force_bound_lb: must be 0.5..14.5, got 20"},
       {"[cell]\nheight = 8\n", "cell.height: unknown key"},
       {"sensors = 1\n", "sensors: unknown key"},
+      {"[arm]\nkinematic_leak_axes = \"z, w\"\n",
+       "arm.kinematic_leak_axes: 'w' in \"z, w\" is not an axis (x, y, z, rx, ry, rz; comma "
+       "separated)"},
+      {"[arm]\nkinematic_leak_axes = \"z,\"\n",
+       "arm.kinematic_leak_axes: '' in \"z,\" is not an axis (x, y, z, rx, ry, rz; comma "
+       "separated)"},
   };
   for (const auto& c : cases) {
     EXPECT_EQ(cell_error(dir, c.text), file + ": " + c.error) << c.text;
   }
   EXPECT_EQ(cell_error(dir, "[sensor]\nquantise = false\n"), "");
+  EXPECT_EQ(cell_error(dir, "[arm]\nkinematic_leak_axes = \"\"\n"), "");
+  write(dir / "cell" / "cell.toml", "[arm]\nkinematic_leak_axes = \" z, rx \"\n");
+  const auto axes = load_cell_config(dir.path()).arm.kinematic_leak;
+  EXPECT_EQ(axes, (std::array<bool, 6>{false, false, true, true, false, false}));
 }
 
 TEST(SimConfigFiles, ADirectoryInPlaceOfAConfigFileIsAnErrorNotAnEmptyConfig) {
