@@ -20,13 +20,12 @@ void read_support(config::TomlReader r, SupportStiffness& s) {
 std::array<bool, 6> parse_leak_axes(const config::TomlReader& r, const std::string& text) {
   static constexpr std::array<std::string_view, 6> kNames{"x", "y", "z", "rx", "ry", "rz"};
   std::array<bool, 6> axes{};
-  std::size_t start = 0;
-  while (start <= text.size()) {
+  if (text.find_first_not_of(' ') == std::string::npos) return axes;  // none
+  for (std::size_t start = 0; start <= text.size();) {
     const std::size_t comma = std::min(text.find(',', start), text.size());
     std::string name = text.substr(start, comma - start);
     std::erase(name, ' ');
     start = comma + 1;
-    if (name.empty() && text.find_first_not_of(' ') == std::string::npos) break;
     const auto* it = std::find(kNames.begin(), kNames.end(), name);
     if (it == kNames.end()) {
       std::string why = r.file().string();

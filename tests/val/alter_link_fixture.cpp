@@ -81,6 +81,17 @@ std::string AlterLinkTest::delivery_held(const cell::LinkEvent& seen, rt::Nanos 
   return buf;
 }
 
+std::string AlterLinkTest::expect_seen_within_period(const cell::LinkEvent& seen,
+                                                     rt::Nanos last_request_at,
+                                                     const char* written_key, const char* what) {
+  std::string held = delivery_held(seen, last_request_at, written_key, what);
+  if (held.empty()) {
+    EXPECT_LE(seen.time - last_request_at, period())
+        << "the " << what << " was seen within one period";
+  }
+  return held;
+}
+
 void AlterLinkTest::drain() {
   while (auto e = events_.try_pop()) seen_events_.push_back(*e);
   while (auto c = completions_.try_pop()) seen_completions_.push_back(*c);

@@ -59,6 +59,12 @@ class AlterLinkTest : public ::testing::Test {
   /// `written_key` is valsim's status key for when VAL wrote it (real clock, ns).
   [[nodiscard]] std::string delivery_held(const cell::LinkEvent& seen, rt::Nanos last_request_at,
                                           const char* written_key, const char* what);
+  /// Expects `seen` within one period of the host's last request unless delivery_held excuses
+  /// it; returns that excuse ("" when judged) for the test to skip with at its end, after its
+  /// other checks (judged at once: a later session rewrites valsim's figures).
+  [[nodiscard]] std::string expect_seen_within_period(const cell::LinkEvent& seen,
+                                                      rt::Nanos last_request_at,
+                                                      const char* written_key, const char* what);
   static constexpr rt::Nanos kPromptRead = rt::kNanosPerMilli;
 
   [[nodiscard]] rt::Nanos period() const { return config_.timing.period; }
@@ -93,10 +99,6 @@ cell::LinkStatus AlterLinkTest::wait_until(Pred done, int max_periods) {
 // Skips (with the reason) a real-deadline test whose outcome the machine decided, not the code.
 #define RAC_SKIP_IF_MACHINE_DELAYED(staged_late) \
   RAC_SKIP_WITH_REASON(machine_delay_beyond(staged_late))
-
-// Skips (with the reason) a line-break timing check whose outcome the machine decided.
-#define RAC_SKIP_IF_HANGUP_HELD(broken, last_request_at) \
-  RAC_SKIP_WITH_REASON(delivery_held(broken, last_request_at, "line_closed_ns", "hang-up"))
 
 // Skips with `reason` when it is not empty (the judges above return "" for "judge the code").
 #define RAC_SKIP_WITH_REASON(reason)                      \

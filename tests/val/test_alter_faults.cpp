@@ -80,12 +80,8 @@ TEST_F(AlterLinkTest, TwoLateRepliesAbortTheLinkAndARestartLosesAndRepeatsNothin
   EXPECT_TRUE(s.safe_state);
   const auto abort = event(LinkEventKind::kAbort);
   ASSERT_TRUE(abort.has_value());
-  // Judged now (the restart below rewrites valsim's figures); a held abort skips at the end.
   const std::string abort_held =
-      delivery_held(*abort, s.last_request_at, "abort_written_ns", "abort");
-  if (abort_held.empty()) {
-    EXPECT_LE(abort->time - s.last_request_at, period()) << "the abort was seen within one period";
-  }
+      expect_seen_within_period(*abort, s.last_request_at, "abort_written_ns", "abort");
   EXPECT_NE(cell::describe(*abort).find("reply timeout"), std::string::npos)
       << cell::describe(*abort);
   EXPECT_EQ(valsim_->status_value("aborts"), 1);
@@ -197,14 +193,15 @@ TEST_F(AlterLinkTest, ALineBreakIsDetectedWithinOnePeriodWithAClearError) {
   EXPECT_TRUE(s.safe_state);
   const auto broken = event(LinkEventKind::kLineBroken);
   ASSERT_TRUE(broken.has_value());
+  const std::string hangup_held =
+      expect_seen_within_period(*broken, s.last_request_at, "line_closed_ns", "hang-up");
   EXPECT_NE(cell::describe(*broken).find("line broken"), std::string::npos)
       << cell::describe(*broken);
   ASSERT_EQ(seen_completions_.size(), 9U);  // 1..8 confirmed; 9 sent, its fate unknown
   EXPECT_EQ(seen_completions_[7].outcome, cell::CompletionOutcome::kApplied);
   EXPECT_EQ(seen_completions_[8].outcome, cell::CompletionOutcome::kUnconfirmed);
   EXPECT_EQ(seen_completions_[8].command_seq, 9U);
-  RAC_SKIP_IF_HANGUP_HELD(*broken, s.last_request_at);  // last: it ends the test when it skips
-  EXPECT_LE(broken->time - s.last_request_at, period()) << "the break was seen within one period";
+  RAC_SKIP_WITH_REASON(hangup_held);  // every other check ran; only the break's timing did not
 }
 
 TEST_F(AlterLinkTest, ASilentValIsDetectedWithinTwoPeriods) {
